@@ -1,0 +1,10 @@
+//! ahc_core: the physics and control of the AHC winch rig of
+//! Gunvaldsen & Gunvaldsen, "Modelling, Simulation, and Testing of an Active
+//! Heave Compensation Winch" (the thesis), with no ROS, no I/O and no clocks.
+//!
+//! Conventions (see `shared/notes/thesis-decisions.md`):
+//! - SI units everywhere; pressures are gauge (Pa relative to atmosphere).
+//! - z is up. Motor angle and speed are positive when hoisting.
+//! - Spool and valve command are -1..1, positive = P to A = hoisting.
+
+pub mod params;
