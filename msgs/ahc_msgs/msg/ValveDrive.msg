@@ -1,0 +1,27 @@
+# Valve driver output: the electrical signal actually sent to the valve, and the driver's state.
+
+std_msgs/Header header
+uint64 seq            # - : per-publisher sequence number, starts at 0 (used to count lost messages)
+
+# Values of `valve_kind`.
+uint8 VALVE_D3FP=0
+uint8 VALVE_PVG120=1
+uint8 valve_kind      # - : one of VALVE_*
+
+# Values of `signal_unit`.
+uint8 UNIT_VOLT=0
+uint8 UNIT_MILLIAMP=1
+uint8 signal_unit     # - : one of UNIT_*, the unit of `signal`
+
+float64 signal        # V or mA (see signal_unit) : electrical signal sent to the valve
+float64 demand        # - : normalised demand actually applied, -1..1, positive = hoisting
+bool enabled          # - : true when the driver passes demand through (false = valve at null)
+
+# Values of `fault`.
+uint8 FAULT_NONE=0
+uint8 FAULT_STALE=1
+uint8 FAULT_NOT_FINITE=2
+uint8 FAULT_OUT_OF_RANGE=3
+uint8 FAULT_ESTOP=4
+uint8 fault           # - : one of FAULT_*
+string fault_detail   # - : human-readable detail of the fault, empty when FAULT_NONE
