@@ -7,4 +7,13 @@
 //! - z is up. Motor angle and speed are positive when hoisting.
 //! - Spool and valve command are -1..1, positive = P to A = hoisting.
 
+pub mod config;
+pub mod control;
+pub mod error;
+pub mod heave;
 pub mod params;
+pub mod plant;
+pub mod sim;
+pub mod solver;
+pub mod summary;
+pub mod units;

@@ -15,10 +15,8 @@ pub type ParamMap = BTreeMap<String, ParamValue>;
 /// The parameters a file gives the node `node_fqn` (e.g. `/ahc/plant`).
 /// `source` names the file in error messages.
 pub fn node_parameters(text: &str, source: &str, node_fqn: &str) -> Result<ParamMap, ParamError> {
-    let doc: serde_yaml::Value = serde_yaml::from_str(text).map_err(|e| ParamError::File {
-        origin: source.into(),
-        reason: e.to_string(),
-    })?;
+    let doc: serde_yaml::Value =
+        serde_yaml::from_str(text).map_err(|e| ParamError::File { origin: source.into(), reason: e.to_string() })?;
     let top = doc.as_mapping().ok_or_else(|| ParamError::File {
         origin: source.into(),
         reason: "the top level must map node names to `ros__parameters`".into(),
@@ -30,12 +28,10 @@ pub fn node_parameters(text: &str, source: &str, node_fqn: &str) -> Result<Param
             origin: source.into(),
             reason: format!("node key {key:?} is not a string"),
         })?;
-        let params = section
-            .get("ros__parameters")
-            .ok_or_else(|| ParamError::File {
-                origin: source.into(),
-                reason: format!("`{key}` has no `ros__parameters` map"),
-            })?;
+        let params = section.get("ros__parameters").ok_or_else(|| ParamError::File {
+            origin: source.into(),
+            reason: format!("`{key}` has no `ros__parameters` map"),
+        })?;
         if key.contains('*') {
             if node_pattern_matches(key, node_fqn) {
                 wildcard.push((key, params));
@@ -46,31 +42,19 @@ pub fn node_parameters(text: &str, source: &str, node_fqn: &str) -> Result<Param
     }
     let mut out = ParamMap::new();
     for (key, params) in wildcard.into_iter().chain(exact) {
-        flatten_into(params, "", &mut out).map_err(|reason| ParamError::File {
-            origin: source.into(),
-            reason: format!("under `{key}`: {reason}"),
-        })?;
+        flatten_into(params, "", &mut out)
+            .map_err(|reason| ParamError::File { origin: source.into(), reason: format!("under `{key}`: {reason}") })?;
     }
     Ok(out)
 }
 
 /// Flattens nested maps into dotted names; leaves must be parameter values.
-pub fn flatten_into(
-    value: &serde_yaml::Value,
-    prefix: &str,
-    out: &mut ParamMap,
-) -> Result<(), String> {
+pub fn flatten_into(value: &serde_yaml::Value, prefix: &str, out: &mut ParamMap) -> Result<(), String> {
     match value {
         serde_yaml::Value::Mapping(map) => {
             for (k, v) in map {
-                let k = k
-                    .as_str()
-                    .ok_or_else(|| format!("key {k:?} under `{prefix}` is not a string"))?;
-                let name = if prefix.is_empty() {
-                    k.to_string()
-                } else {
-                    format!("{prefix}.{k}")
-                };
+                let k = k.as_str().ok_or_else(|| format!("key {k:?} under `{prefix}` is not a string"))?;
+                let name = if prefix.is_empty() { k.to_string() } else { format!("{prefix}.{k}") };
                 flatten_into(v, &name, out)?;
             }
             Ok(())
@@ -94,9 +78,7 @@ pub fn nest(params: &ParamMap) -> serde_yaml::Value {
             if parts.peek().is_none() {
                 map.insert(key, value.to_yaml());
             } else {
-                let entry = map
-                    .entry(key)
-                    .or_insert_with(|| serde_yaml::Value::Mapping(Default::default()));
+                let entry = map.entry(key).or_insert_with(|| serde_yaml::Value::Mapping(Default::default()));
                 if !entry.is_mapping() {
                     *entry = serde_yaml::Value::Mapping(Default::default());
                 }
@@ -162,10 +144,7 @@ regulator:
         assert_eq!(p["payload.mass"], ParamValue::Double(200.0));
         assert_eq!(p["heave.kind"], ParamValue::String("sine".into()));
         assert_eq!(p["heave.amplitude"], ParamValue::Integer(1));
-        assert_eq!(
-            p["valve.table"],
-            ParamValue::DoubleArray(vec![0.0, 0.5, 1.0])
-        );
+        assert_eq!(p["valve.table"], ParamValue::DoubleArray(vec![0.0, 0.5, 1.0]));
         assert!(!p.contains_key("regulator.kp"));
     }
 
@@ -188,20 +167,11 @@ regulator:
 
     #[test]
     fn malformed_files_name_the_problem() {
-        let err = node_parameters("/**:\n  params: {}\n", "case.yaml", "/n")
-            .unwrap_err()
-            .to_string();
-        assert!(
-            err.contains("case.yaml") && err.contains("ros__parameters"),
-            "{err}"
-        );
-        let err = node_parameters("/**: [", "case.yaml", "/n")
-            .unwrap_err()
-            .to_string();
+        let err = node_parameters("/**:\n  params: {}\n", "case.yaml", "/n").unwrap_err().to_string();
+        assert!(err.contains("case.yaml") && err.contains("ros__parameters"), "{err}");
+        let err = node_parameters("/**: [", "case.yaml", "/n").unwrap_err().to_string();
         assert!(err.contains("case.yaml"), "{err}");
-        let err = node_parameters("/**:\n  ros__parameters:\n    a: [1, x]\n", "c.yaml", "/n")
-            .unwrap_err()
-            .to_string();
+        let err = node_parameters("/**:\n  ros__parameters:\n    a: [1, x]\n", "c.yaml", "/n").unwrap_err().to_string();
         assert!(err.contains("`a`") && err.contains("one type"), "{err}");
     }
 

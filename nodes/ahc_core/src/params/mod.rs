@@ -19,41 +19,21 @@ pub enum ParamError {
     #[error("parameter file {origin}: {reason}")]
     File { origin: String, reason: String },
     #[error("unknown parameter `{name}` (from {origin}){}", suggestion_text(.suggestion))]
-    Unknown {
-        name: String,
-        origin: String,
-        suggestion: Option<String>,
-    },
+    Unknown { name: String, origin: String, suggestion: Option<String> },
     #[error("parameter `{name}` (from {origin}) must be {expected}, got {found} `{value}`")]
-    Type {
-        name: String,
-        origin: String,
-        expected: &'static str,
-        found: &'static str,
-        value: String,
-    },
+    Type { name: String, origin: String, expected: &'static str, found: &'static str, value: String },
     #[error("parameter `{name}` = {value}: {reason}")]
-    Invalid {
-        name: String,
-        value: String,
-        reason: String,
-    },
+    Invalid { name: String, value: String, reason: String },
 }
 
 fn suggestion_text(s: &Option<String>) -> String {
-    s.as_ref()
-        .map(|s| format!("; did you mean `{s}`?"))
-        .unwrap_or_default()
+    s.as_ref().map(|s| format!("; did you mean `{s}`?")).unwrap_or_default()
 }
 
 impl ParamError {
     /// A value outside its bounds or otherwise unusable.
     pub fn invalid(name: &str, value: impl std::fmt::Display, reason: impl Into<String>) -> Self {
-        ParamError::Invalid {
-            name: name.into(),
-            value: value.to_string(),
-            reason: reason.into(),
-        }
+        ParamError::Invalid { name: name.into(), value: value.to_string(), reason: reason.into() }
     }
 }
 
@@ -83,9 +63,7 @@ pub trait Configuration: Serialize + DeserializeOwned + Default {
 
     /// Builds the configuration from layers applied in order over the defaults.
     /// Each layer is `(source, parameters)`; the source names it in errors.
-    fn from_layers<'a>(
-        layers: impl IntoIterator<Item = (&'a str, &'a ParamMap)>,
-    ) -> Result<Self, ParamError> {
+    fn from_layers<'a>(layers: impl IntoIterator<Item = (&'a str, &'a ParamMap)>) -> Result<Self, ParamError> {
         let declared = Self::declared();
         let mut merged = declared.clone();
         for (source, layer) in layers {
@@ -94,22 +72,15 @@ pub trait Configuration: Serialize + DeserializeOwned + Default {
                 merged.insert(name.clone(), coerced);
             }
         }
-        let config: Self = serde_yaml::from_value(nest(&merged)).map_err(|e| ParamError::File {
-            origin: "merged parameters".into(),
-            reason: e.to_string(),
-        })?;
+        let config: Self = serde_yaml::from_value(nest(&merged))
+            .map_err(|e| ParamError::File { origin: "merged parameters".into(), reason: e.to_string() })?;
         config.validate()?;
         Ok(config)
     }
 }
 
 /// Checks one value against the declared name and type.
-pub fn coerce(
-    declared: &ParamMap,
-    source: &str,
-    name: &str,
-    value: &ParamValue,
-) -> Result<ParamValue, ParamError> {
+pub fn coerce(declared: &ParamMap, source: &str, name: &str, value: &ParamValue) -> Result<ParamValue, ParamError> {
     let Some(default) = declared.get(name) else {
         return Err(ParamError::Unknown {
             name: name.into(),
@@ -135,12 +106,7 @@ fn to_params<T: Serialize>(config: &T) -> ParamMap {
 
 /// The declared name nearest to a mistyped one (edit distance at most 3).
 fn closest(declared: &ParamMap, name: &str) -> Option<String> {
-    declared
-        .keys()
-        .map(|k| (edit_distance(k, name), k))
-        .filter(|(d, _)| *d <= 3)
-        .min()
-        .map(|(_, k)| k.clone())
+    declared.keys().map(|k| (edit_distance(k, name), k)).filter(|(d, _)| *d <= 3).min().map(|(_, k)| k.clone())
 }
 
 fn edit_distance(a: &str, b: &str) -> usize {
@@ -160,10 +126,8 @@ fn edit_distance(a: &str, b: &str) -> usize {
 
 /// Parses `name=value` (or ROS's `name:=value`) into a parameter override.
 pub fn parse_assignment(text: &str) -> Result<(String, ParamValue), String> {
-    let (name, value) = text
-        .split_once(":=")
-        .or_else(|| text.split_once('='))
-        .ok_or_else(|| format!("`{text}` is not NAME=VALUE"))?;
+    let (name, value) =
+        text.split_once(":=").or_else(|| text.split_once('=')).ok_or_else(|| format!("`{text}` is not NAME=VALUE"))?;
     let name = name.trim();
     if name.is_empty() {
         return Err(format!("`{text}` has no parameter name"));
@@ -184,10 +148,7 @@ mod tests {
     }
     impl Default for Inner {
         fn default() -> Self {
-            Inner {
-                mass: 500.0,
-                layers: 3,
-            }
+            Inner { mass: 500.0, layers: 3 }
         }
     }
     #[derive(Debug, Serialize, Deserialize, PartialEq, Default)]
@@ -198,20 +159,12 @@ mod tests {
     }
     impl Configuration for Cfg {
         fn validate(&self) -> Result<(), ParamError> {
-            check(
-                "payload.mass",
-                self.payload.mass,
-                self.payload.mass > 0.0,
-                "must be positive",
-            )
+            check("payload.mass", self.payload.mass, self.payload.mass > 0.0, "must be positive")
         }
     }
 
     fn layer(pairs: &[(&str, ParamValue)]) -> ParamMap {
-        pairs
-            .iter()
-            .map(|(k, v)| (k.to_string(), v.clone()))
-            .collect()
+        pairs.iter().map(|(k, v)| (k.to_string(), v.clone())).collect()
     }
 
     #[test]
@@ -219,34 +172,19 @@ mod tests {
         let a = layer(&[("payload.mass", ParamValue::Integer(200))]);
         let b = layer(&[("payload.layers", ParamValue::Integer(2))]);
         let c = Cfg::from_layers([("a", &a), ("b", &b)]).unwrap();
-        assert_eq!(
-            c.payload,
-            Inner {
-                mass: 200.0,
-                layers: 2
-            }
-        );
+        assert_eq!(c.payload, Inner { mass: 200.0, layers: 2 });
     }
 
     #[test]
     fn unknown_names_and_wrong_types_are_named() {
         let a = layer(&[("payload.mas", ParamValue::Double(1.0))]);
         let e = Cfg::from_layers([("--set", &a)]).unwrap_err().to_string();
-        assert!(
-            e.contains("`payload.mas`") && e.contains("payload.mass") && e.contains("--set"),
-            "{e}"
-        );
+        assert!(e.contains("`payload.mas`") && e.contains("payload.mass") && e.contains("--set"), "{e}");
         let a = layer(&[("payload.layers", ParamValue::Double(2.5))]);
         let e = Cfg::from_layers([("f.yaml", &a)]).unwrap_err().to_string();
-        assert!(
-            e.contains("`payload.layers`") && e.contains("integer") && e.contains("2.5"),
-            "{e}"
-        );
+        assert!(e.contains("`payload.layers`") && e.contains("integer") && e.contains("2.5"), "{e}");
         let a = layer(&[("payload.mass", ParamValue::String("heavy".into()))]);
-        assert!(matches!(
-            Cfg::from_layers([("x", &a)]),
-            Err(ParamError::Type { .. })
-        ));
+        assert!(matches!(Cfg::from_layers([("x", &a)]), Err(ParamError::Type { .. })));
     }
 
     #[test]
@@ -258,26 +196,11 @@ mod tests {
 
     #[test]
     fn assignments_parse_like_ros() {
-        assert_eq!(
-            parse_assignment("a.b=1").unwrap(),
-            ("a.b".into(), ParamValue::Integer(1))
-        );
-        assert_eq!(
-            parse_assignment("a:=2.5").unwrap(),
-            ("a".into(), ParamValue::Double(2.5))
-        );
-        assert_eq!(
-            parse_assignment("k=sine").unwrap(),
-            ("k".into(), ParamValue::String("sine".into()))
-        );
-        assert_eq!(
-            parse_assignment("k=true").unwrap(),
-            ("k".into(), ParamValue::Bool(true))
-        );
-        assert_eq!(
-            parse_assignment("t=[1.0, 2]").unwrap(),
-            ("t".into(), ParamValue::DoubleArray(vec![1.0, 2.0]))
-        );
+        assert_eq!(parse_assignment("a.b=1").unwrap(), ("a.b".into(), ParamValue::Integer(1)));
+        assert_eq!(parse_assignment("a:=2.5").unwrap(), ("a".into(), ParamValue::Double(2.5)));
+        assert_eq!(parse_assignment("k=sine").unwrap(), ("k".into(), ParamValue::String("sine".into())));
+        assert_eq!(parse_assignment("k=true").unwrap(), ("k".into(), ParamValue::Bool(true)));
+        assert_eq!(parse_assignment("t=[1.0, 2]").unwrap(), ("t".into(), ParamValue::DoubleArray(vec![1.0, 2.0])));
         assert!(parse_assignment("novalue").is_err());
     }
 }

@@ -36,9 +36,7 @@ impl ParamValue {
         use ParamValue::*;
         match (self, declared) {
             (Integer(i), Double(_)) => Some(Double(*i as f64)),
-            (IntegerArray(v), DoubleArray(_)) => {
-                Some(DoubleArray(v.iter().map(|&i| i as f64).collect()))
-            }
+            (IntegerArray(v), DoubleArray(_)) => Some(DoubleArray(v.iter().map(|&i| i as f64).collect())),
             // An empty YAML list has no element type: it fits any array.
             (a, b) if a.is_empty_array() && b.is_array() => Some(b.empty_like()),
             (a, b) if std::mem::discriminant(a) == std::mem::discriminant(b) => Some(a.clone()),
@@ -78,8 +76,8 @@ impl ParamValue {
     /// Parses a value written on a command line (`--set name=value`,
     /// `-p name:=value`) with YAML rules, as ROS 2 does.
     pub fn parse_cli(text: &str) -> Result<ParamValue, String> {
-        let yaml: serde_yaml::Value = serde_yaml::from_str(text)
-            .map_err(|e| format!("cannot parse `{text}` as a value: {e}"))?;
+        let yaml: serde_yaml::Value =
+            serde_yaml::from_str(text).map_err(|e| format!("cannot parse `{text}` as a value: {e}"))?;
         match yaml {
             // An empty value is an empty string, not null.
             serde_yaml::Value::Null => Ok(ParamValue::String(text.to_string())),
@@ -93,10 +91,7 @@ impl ParamValue {
         Ok(match v {
             Y::Bool(b) => ParamValue::Bool(*b),
             Y::Number(n) if n.is_i64() => ParamValue::Integer(n.as_i64().unwrap_or_default()),
-            Y::Number(n) => ParamValue::Double(
-                n.as_f64()
-                    .ok_or_else(|| format!("number {n} out of range"))?,
-            ),
+            Y::Number(n) => ParamValue::Double(n.as_f64().ok_or_else(|| format!("number {n} out of range"))?),
             Y::String(s) => ParamValue::String(s.clone()),
             Y::Sequence(items) => return sequence_from_yaml(items),
             Y::Null => return Err("null is not a parameter value".into()),
@@ -114,36 +109,21 @@ impl ParamValue {
             ParamValue::Double(d) => Y::Number((*d).into()),
             ParamValue::String(s) => Y::String(s.clone()),
             ParamValue::BoolArray(v) => Y::Sequence(v.iter().map(|b| Y::Bool(*b)).collect()),
-            ParamValue::IntegerArray(v) => {
-                Y::Sequence(v.iter().map(|i| Y::Number((*i).into())).collect())
-            }
-            ParamValue::DoubleArray(v) => {
-                Y::Sequence(v.iter().map(|d| Y::Number((*d).into())).collect())
-            }
-            ParamValue::StringArray(v) => {
-                Y::Sequence(v.iter().map(|s| Y::String(s.clone())).collect())
-            }
+            ParamValue::IntegerArray(v) => Y::Sequence(v.iter().map(|i| Y::Number((*i).into())).collect()),
+            ParamValue::DoubleArray(v) => Y::Sequence(v.iter().map(|d| Y::Number((*d).into())).collect()),
+            ParamValue::StringArray(v) => Y::Sequence(v.iter().map(|s| Y::String(s.clone())).collect()),
         }
     }
 }
 
 fn sequence_from_yaml(items: &[serde_yaml::Value]) -> Result<ParamValue, String> {
     use ParamValue::*;
-    let values = items
-        .iter()
-        .map(ParamValue::from_yaml)
-        .collect::<Result<Vec<_>, _>>()?;
+    let values = items.iter().map(ParamValue::from_yaml).collect::<Result<Vec<_>, _>>()?;
     if values.is_empty() {
         return Ok(StringArray(Vec::new()));
     }
-    let bools: Option<Vec<bool>> = values
-        .iter()
-        .map(|v| if let Bool(b) = v { Some(*b) } else { None })
-        .collect();
-    let ints: Option<Vec<i64>> = values
-        .iter()
-        .map(|v| if let Integer(i) = v { Some(*i) } else { None })
-        .collect();
+    let bools: Option<Vec<bool>> = values.iter().map(|v| if let Bool(b) = v { Some(*b) } else { None }).collect();
+    let ints: Option<Vec<i64>> = values.iter().map(|v| if let Integer(i) = v { Some(*i) } else { None }).collect();
     let doubles: Option<Vec<f64>> = values
         .iter()
         .map(|v| match v {
@@ -152,16 +132,8 @@ fn sequence_from_yaml(items: &[serde_yaml::Value]) -> Result<ParamValue, String>
             _ => None,
         })
         .collect();
-    let strings: Option<Vec<std::string::String>> = values
-        .iter()
-        .map(|v| {
-            if let String(s) = v {
-                Some(s.clone())
-            } else {
-                None
-            }
-        })
-        .collect();
+    let strings: Option<Vec<std::string::String>> =
+        values.iter().map(|v| if let String(s) = v { Some(s.clone()) } else { None }).collect();
     bools
         .map(BoolArray)
         .or(ints.map(IntegerArray))

@@ -1,0 +1,294 @@
+//! The whole configuration of a run, as ROS 2 parameters: every dotted name,
+//! its type and its default is declared here, and the shipped model presets
+//! (`params/models/*.yaml`) are built in.
+//!
+//! Layers, each overriding the ones before: the defaults (the calibrated
+//! model of chapter 8 on the rig with 500 kg, "Heave 1"), the preset named by
+//! `model`, the parameter files in order, then single overrides.
+
+use crate::control::{DriverParams, RegulatorParams};
+use crate::heave::HeaveParams;
+use crate::params::{check, node_parameters, Configuration, ParamError, ParamMap, ParamValue};
+use crate::plant::{
+    drum::DrumParams, fluid::FluidParams, gearbox::GearboxParams, hose::HoseParams, hpu::HpuParams, motor::MotorParams,
+    payload::PayloadParams, sensors::SensorParams, sheave::SheaveParams, valve::ValveParams, wire::WireParams,
+};
+use crate::solver::Tolerance;
+use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
+
+/// The built-in model presets: (name, parameter file text).
+pub const MODELS: [(&str, &str); 2] = [
+    ("catalogue", include_str!("../../../params/models/catalogue.yaml")),
+    ("calibrated", include_str!("../../../params/models/calibrated.yaml")),
+];
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Config {
+    /// Model preset: `catalogue` (chapter 6) or `calibrated` (chapter 8).
+    pub model: String,
+    /// m/s^2.
+    pub gravity: f64,
+    pub heave: HeaveParams,
+    pub hpu: HpuParams,
+    pub fluid: FluidParams,
+    pub valve: ValveParams,
+    pub hose: HoseParams,
+    pub motor: MotorParams,
+    pub gearbox: GearboxParams,
+    pub drum: DrumParams,
+    pub wire: WireParams,
+    pub sheave: SheaveParams,
+    pub payload: PayloadParams,
+    pub sensors: SensorParams,
+    pub regulator: RegulatorParams,
+    pub driver: DriverParams,
+    pub solver: SolverParams,
+    pub sim: SimParams,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            model: "calibrated".into(),
+            gravity: crate::units::GRAVITY,
+            heave: HeaveParams::default(),
+            hpu: HpuParams::default(),
+            fluid: FluidParams::default(),
+            valve: ValveParams::default(),
+            hose: HoseParams::default(),
+            motor: MotorParams::default(),
+            gearbox: GearboxParams::default(),
+            drum: DrumParams::default(),
+            wire: WireParams::default(),
+            sheave: SheaveParams::default(),
+            payload: PayloadParams::default(),
+            sensors: SensorParams::default(),
+            regulator: RegulatorParams::default(),
+            driver: DriverParams::default(),
+            solver: SolverParams::default(),
+            sim: SimParams::default(),
+        }
+    }
+}
+
+impl Configuration for Config {
+    fn validate(&self) -> Result<(), ParamError> {
+        if !MODELS.iter().any(|(name, _)| *name == self.model) {
+            return Err(ParamError::invalid("model", &self.model, "must be `catalogue` or `calibrated`"));
+        }
+        check("gravity", self.gravity, self.gravity > 0.0, "must be positive")?;
+        self.heave.validate()?;
+        self.hpu.validate()?;
+        self.fluid.validate()?;
+        self.valve.validate()?;
+        self.hose.validate()?;
+        self.motor.validate()?;
+        self.gearbox.validate()?;
+        self.wire.validate()?;
+        self.drum.validate(self.wire.diameter)?;
+        self.sheave.validate()?;
+        self.payload.validate()?;
+        self.sensors.validate()?;
+        self.regulator.validate()?;
+        self.driver.validate()?;
+        self.solver.validate()?;
+        self.sim.validate()
+    }
+}
+
+/// `solver.*`: the integrator's step and error tolerances.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SolverParams {
+    /// Largest step, s (never more than the control period in a closed loop).
+    pub max_step: f64,
+    /// Relative error tolerance per step, -.
+    pub relative_tolerance: f64,
+    /// Absolute error tolerance on the line pressures, Pa.
+    pub pressure_tolerance: f64,
+    /// Absolute error tolerance on payload and hook positions, m.
+    pub position_tolerance: f64,
+    /// Absolute error tolerance on the spool position, -.
+    pub spool_tolerance: f64,
+}
+
+impl Default for SolverParams {
+    fn default() -> Self {
+        SolverParams {
+            max_step: 1e-3,
+            relative_tolerance: 1e-4,
+            pressure_tolerance: 2e3,
+            position_tolerance: 2e-7,
+            spool_tolerance: 2e-4,
+        }
+    }
+}
+
+impl SolverParams {
+    pub fn validate(&self) -> Result<(), ParamError> {
+        for (name, v) in [
+            ("max_step", self.max_step),
+            ("relative_tolerance", self.relative_tolerance),
+            ("pressure_tolerance", self.pressure_tolerance),
+            ("position_tolerance", self.position_tolerance),
+            ("spool_tolerance", self.spool_tolerance),
+        ] {
+            check(&format!("solver.{name}"), v, v > 0.0, "must be positive")?;
+        }
+        Ok(())
+    }
+
+    /// Per-state absolute tolerances. Rates are scaled by ~100/s, the motor
+    /// angle by the hook travel per motor radian (m/rad).
+    pub fn tolerance(&self, travel_per_rad: f64) -> Tolerance<{ crate::plant::winch::N }> {
+        let angle = self.position_tolerance / travel_per_rad;
+        Tolerance {
+            abs: SVector::from([
+                self.spool_tolerance,
+                self.spool_tolerance * 1e3,
+                self.pressure_tolerance,
+                self.pressure_tolerance,
+                angle,
+                angle * 1e2,
+                self.position_tolerance,
+                self.position_tolerance * 1e2,
+            ]),
+            rel: self.relative_tolerance,
+        }
+    }
+}
+
+/// `sim.*`: the closed loop run by `ahc sim`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimParams {
+    /// s.
+    pub duration: f64,
+    /// Regulator period, s (the ROS suite runs it on every 1 kHz encoder sample).
+    pub control_period: f64,
+    /// CSV sample rate, Hz.
+    pub csv_rate: f64,
+}
+
+impl Default for SimParams {
+    fn default() -> Self {
+        SimParams { duration: 60.0, control_period: 1e-3, csv_rate: 100.0 }
+    }
+}
+
+impl SimParams {
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check("sim.duration", self.duration, self.duration > 0.0, "must be positive")?;
+        check(
+            "sim.control_period",
+            self.control_period,
+            self.control_period > 0.0 && self.control_period <= 0.1,
+            "must be in (0, 0.1] s",
+        )?;
+        check(
+            "sim.csv_rate",
+            self.csv_rate,
+            self.csv_rate > 0.0 && self.csv_rate <= 1.0 / self.control_period,
+            "must be positive and at most the control rate",
+        )
+    }
+}
+
+/// A parameter source: a file's name and text.
+pub struct ParamFile<'a> {
+    pub name: &'a str,
+    pub text: &'a str,
+}
+
+impl Config {
+    /// Loads files and overrides for the node `node_fqn` (e.g. `/ahc/plant`)
+    /// over the defaults and the preset the layers name in `model`.
+    pub fn load(files: &[ParamFile], overrides: &[(String, ParamValue)], node_fqn: &str) -> Result<Config, ParamError> {
+        let mut layers: Vec<(String, ParamMap)> = Vec::new();
+        for f in files {
+            layers.push((f.name.to_string(), node_parameters(f.text, f.name, node_fqn)?));
+        }
+        layers.push(("overrides".into(), overrides.iter().cloned().collect()));
+        let model = layers
+            .iter()
+            .rev()
+            .find_map(|(_, l)| l.get("model"))
+            .map(|v| match v {
+                ParamValue::String(s) => Ok(s.clone()),
+                other => Err(ParamError::invalid("model", other, "must be a string")),
+            })
+            .transpose()?
+            .unwrap_or_else(|| Config::default().model);
+        let (_, preset_text) = MODELS
+            .iter()
+            .find(|(name, _)| *name == model)
+            .ok_or_else(|| ParamError::invalid("model", &model, "must be `catalogue` or `calibrated`"))?;
+        let preset_name = format!("built-in model `{model}`");
+        let preset = node_parameters(preset_text, &preset_name, node_fqn)?;
+        let all = std::iter::once((preset_name.as_str(), &preset)).chain(layers.iter().map(|(n, l)| (n.as_str(), l)));
+        Config::from_layers(all)
+    }
+
+    /// Hook travel per motor radian, m/rad (r_d / i).
+    pub fn travel_per_rad(&self) -> f64 {
+        crate::plant::drum::pitch_circle_diameter(&self.drum, self.wire.diameter, self.drum.layers)
+            / 2.0
+            / self.gearbox.ratio
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_validate_and_the_calibrated_preset_matches_them() {
+        let c = Config::load(&[], &[], "/ahc/sim").unwrap();
+        assert_eq!(c, Config::default(), "params/models/calibrated.yaml must restate the defaults");
+    }
+
+    #[test]
+    fn catalogue_preset_changes_the_chapter_6_values() {
+        let file = ParamFile { name: "case.yaml", text: "/**:\n  ros__parameters:\n    model: catalogue\n" };
+        let c = Config::load(&[file], &[], "/ahc/sim").unwrap();
+        assert_eq!(c.valve.d3fp.natural_frequency, 150.0);
+        assert_eq!(c.motor.volumetric_efficiency, 0.96);
+        assert_eq!(c.motor.coulomb_friction, 0.0);
+    }
+
+    #[test]
+    fn overrides_win_and_bad_names_fail() {
+        let ok = [("payload.mass".to_string(), ParamValue::Integer(200))];
+        assert_eq!(Config::load(&[], &ok, "/n").unwrap().payload.mass, 200.0);
+        let bad = [("payload.mas".to_string(), ParamValue::Double(1.0))];
+        let e = Config::load(&[], &bad, "/n").unwrap_err().to_string();
+        assert!(e.contains("payload.mas") && e.contains("payload.mass"), "{e}");
+        let bad = [("model".to_string(), ParamValue::String("fancy".into()))];
+        assert!(Config::load(&[], &bad, "/n").is_err());
+    }
+
+    #[test]
+    fn required_names_exist() {
+        let declared = Config::declared();
+        for name in [
+            "payload.mass",
+            "drum.layers",
+            "heave.kind",
+            "heave.amplitude",
+            "heave.frequency",
+            "heave.hs",
+            "heave.tp",
+            "heave.seed",
+            "heave.application",
+            "hpu.supply_pressure",
+            "hpu.tank_pressure",
+            "valve.kind",
+            "regulator.strategy",
+            "regulator.open_loop_command",
+        ] {
+            assert!(declared.contains_key(name), "{name} missing");
+        }
+    }
+}

@@ -1,0 +1,45 @@
+//! Discrete filters used by the regulator.
+
+/// First-order low-pass y' = (u - y) / tau, discretised exactly for a held input.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LowPass {
+    tau: f64,
+    y: Option<f64>,
+}
+
+impl LowPass {
+    /// `tau` in s; 0 passes the input through.
+    pub fn new(tau: f64) -> Self {
+        LowPass { tau, y: None }
+    }
+
+    pub fn update(&mut self, u: f64, dt: f64) -> f64 {
+        let y = match self.y {
+            None => u,
+            Some(_) if self.tau <= 0.0 => u,
+            Some(y) => y + (u - y) * (1.0 - (-dt / self.tau).exp()),
+        };
+        self.y = Some(y);
+        y
+    }
+
+    pub fn reset(&mut self) {
+        self.y = None;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn step_response_reaches_63_percent_at_tau() {
+        let mut f = LowPass::new(0.02);
+        f.update(0.0, 1e-3);
+        let mut y = 0.0;
+        for _ in 0..20 {
+            y = f.update(1.0, 1e-3);
+        }
+        assert!((y - (1.0 - (-1.0f64).exp())).abs() < 1e-12);
+    }
+}

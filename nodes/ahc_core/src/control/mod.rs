@@ -1,0 +1,52 @@
+//! Control: the regulator (feedforward + PI of chapters 5-7 and better), its
+//! filters and valve linearisation, open-loop profiles, and the valve driver.
+
+pub mod feedforward;
+pub mod filters;
+pub mod linearization;
+pub mod open_loop;
+pub mod pi;
+pub mod regulator;
+pub mod true_heave;
+pub mod valve_driver;
+
+pub use feedforward::WinchModel;
+pub use linearization::Linearization;
+pub use open_loop::OpenLoopProfile;
+pub use regulator::{
+    HeaveInput, HeaveRateSource, Mode, Regulator, RegulatorInput, RegulatorOutput, RegulatorParams, Strategy,
+};
+pub use valve_driver::{DriveFault, DriveOutput, DriverParams, ValveDriver};
+
+use crate::config::Config;
+use crate::params::ParamError;
+use crate::plant::valve::ValveKind;
+
+/// The regulator for a configuration; `open_loop_csv` is the text of
+/// `regulator.open_loop_csv` when the CSV profile is chosen.
+pub fn regulator_for(cfg: &Config, open_loop_csv: Option<&str>) -> Result<Regulator, ParamError> {
+    let drum_radius = cfg.travel_per_rad() * cfg.gearbox.ratio;
+    let (nominal_flow, nominal_pressure_drop, linearization) = match cfg.valve.kind {
+        ValveKind::D3fp => (
+            cfg.valve.d3fp.nominal_flow,
+            cfg.valve.d3fp.nominal_pressure_drop,
+            Linearization::Table(cfg.valve.d3fp.catalogue_table()?),
+        ),
+        ValveKind::Pvg120 => (
+            cfg.valve.pvg120.nominal_flow,
+            cfg.valve.pvg120.compensator_pressure,
+            Linearization::DeadBand(cfg.valve.pvg120.dead_band),
+        ),
+    };
+    let model = WinchModel {
+        displacement: cfg.motor.displacement,
+        volumetric_efficiency: cfg.regulator.model_volumetric_efficiency,
+        ratio: cfg.gearbox.ratio,
+        drum_radius,
+        valve: cfg.valve.kind,
+        nominal_flow,
+        nominal_pressure_drop,
+    };
+    let open_loop = cfg.regulator.open_loop(open_loop_csv)?;
+    Regulator::new(&cfg.regulator, model, linearization, open_loop, cfg.travel_per_rad())
+}

@@ -1,0 +1,416 @@
+//! The AHC regulator (PLC FB170 and the 20-sim control loop, Fig 5.2/6.14):
+//! velocity feedforward from the heave plus PI feedback on the hook position
+//! derived from the motor encoder, with the reference of eq 6.22, then the
+//! valve linearisation. Strategies:
+//!
+//! 1. `constant_ffw`: u = K v_req (eq 5.1, with v_req = -z_heave', thesis-decisions).
+//! 2. `hoist_lower_ffw`: K_h when hoisting, K_l when lowering.
+//! 3. `model_ffw`: eq 5.2-5.11 from the measured pressures (eq 8.7/8.8).
+//! 4. `enhanced`: the project's regulator: model feedforward on the heave rate
+//!    the MRU measures, predicted ahead by `lead_time` to cancel the valve and
+//!    line lag, plus velocity feedback from the encoder speed.
+//! 5. `open_loop`: plays a command profile, no feedback.
+//!
+//! When the heave is invalid or stale the regulator holds the hook where it
+//! is (feedback only, no feedforward), and resumes without a jump.
+
+use super::feedforward::WinchModel;
+use super::filters::LowPass;
+use super::linearization::Linearization;
+use super::open_loop::OpenLoopProfile;
+use super::pi::Pi;
+use super::true_heave::TrueHeave;
+use crate::params::{check, ParamError};
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Strategy {
+    ConstantFfw,
+    HoistLowerFfw,
+    ModelFfw,
+    Enhanced,
+    OpenLoop,
+}
+
+/// Where the feedforward takes the heave rate from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HeaveRateSource {
+    /// Differentiate the heave position as the PLC's FB90 does.
+    PlcFilter,
+    /// Use the rate and acceleration the heave source (MRU) provides.
+    Measured,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OpenLoopKind {
+    Constant,
+    Step,
+    Csv,
+}
+
+/// `regulator.*` (defaults: the rig's PLC settings for 500 kg, section 8.3.1
+/// and the Appendix C variable table). Gains are per unit of full valve
+/// command (the PLC's 100 %).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RegulatorParams {
+    pub strategy: Strategy,
+    /// Proportional gain on the hook position error, 1/m (rig: 100 %/m = 1).
+    pub kp: f64,
+    /// Integral time, s (rig: 3 s); 0 switches the integral off.
+    pub ti: f64,
+    /// Velocity feedback gain on the hook speed error, s/m (`enhanced` only).
+    pub kv: f64,
+    /// Feedforward gain of strategy 1, s/m (rig: 60 %/(m/s) = 0.6).
+    pub ffw_gain: f64,
+    /// Feedforward gains of strategy 2 hoisting / lowering, s/m.
+    pub ffw_gain_hoist: f64,
+    pub ffw_gain_lower: f64,
+    /// Heave acceleration feedforward gain, s^2/m (PLC fFWD_GAIN_Ka, 0 on the rig).
+    pub acc_ffw_gain: f64,
+    /// Limits of the velocity and acceleration feedforward contributions, -.
+    pub ffw_velocity_limit: f64,
+    pub ffw_accel_limit: f64,
+    /// Limit of the total command, -.
+    pub output_limit: f64,
+    /// Apply the valve linearisation (PLC bSelectLinOut).
+    pub linearize: bool,
+    pub heave_rate_source: HeaveRateSource,
+    /// FB90 Delta T and alpha for velocity and acceleration.
+    pub heave_filter_delta_t: f64,
+    pub heave_filter_alpha: f64,
+    pub heave_filter_delta_t_accel: f64,
+    pub heave_filter_alpha_accel: f64,
+    /// Time constant of the first-order filter on the pressures the model
+    /// feedforward reads, s (thesis-decisions: 10-20 ms stops the limit cycle).
+    pub pressure_filter_time: f64,
+    /// eta_vM the model feedforward assumes, - (datasheet-level 0.96).
+    pub model_volumetric_efficiency: f64,
+    /// Prediction horizon of the `enhanced` strategy, s.
+    pub lead_time: f64,
+    /// Heave older than this is stale, s.
+    pub heave_timeout: f64,
+    pub open_loop_profile: OpenLoopKind,
+    /// Constant command, and the command before the step, -1..1.
+    pub open_loop_command: f64,
+    pub open_loop_step_time: f64,
+    pub open_loop_step_command: f64,
+    /// CSV of `time,command` for the `csv` profile (path, read by the caller).
+    pub open_loop_csv: String,
+}
+
+impl Default for RegulatorParams {
+    fn default() -> Self {
+        RegulatorParams {
+            strategy: Strategy::ConstantFfw,
+            kp: 1.0,
+            ti: 3.0,
+            kv: 0.0,
+            ffw_gain: 0.6,
+            ffw_gain_hoist: 0.6,
+            ffw_gain_lower: 0.6,
+            acc_ffw_gain: 0.0,
+            ffw_velocity_limit: 1.0,
+            ffw_accel_limit: 0.2,
+            output_limit: 1.0,
+            linearize: true,
+            heave_rate_source: HeaveRateSource::PlcFilter,
+            heave_filter_delta_t: 0.05,
+            heave_filter_alpha: 0.3,
+            heave_filter_delta_t_accel: 0.05,
+            heave_filter_alpha_accel: 0.3,
+            pressure_filter_time: 0.015,
+            model_volumetric_efficiency: 0.96,
+            lead_time: 0.0,
+            heave_timeout: 0.2,
+            open_loop_profile: OpenLoopKind::Constant,
+            open_loop_command: 0.0,
+            open_loop_step_time: 1.0,
+            open_loop_step_command: 0.0,
+            open_loop_csv: String::new(),
+        }
+    }
+}
+
+impl RegulatorParams {
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let non_negative = [
+            ("kp", self.kp),
+            ("ti", self.ti),
+            ("kv", self.kv),
+            ("ffw_gain", self.ffw_gain),
+            ("ffw_gain_hoist", self.ffw_gain_hoist),
+            ("ffw_gain_lower", self.ffw_gain_lower),
+            ("acc_ffw_gain", self.acc_ffw_gain),
+            ("pressure_filter_time", self.pressure_filter_time),
+            ("lead_time", self.lead_time),
+            ("heave_filter_alpha", self.heave_filter_alpha),
+            ("heave_filter_alpha_accel", self.heave_filter_alpha_accel),
+        ];
+        for (name, v) in non_negative {
+            check(&format!("regulator.{name}"), v, v >= 0.0, "must not be negative")?;
+        }
+        for (name, v) in [
+            ("ffw_velocity_limit", self.ffw_velocity_limit),
+            ("ffw_accel_limit", self.ffw_accel_limit),
+            ("output_limit", self.output_limit),
+        ] {
+            check(&format!("regulator.{name}"), v, v > 0.0 && v <= 1.0, "must be in (0, 1]")?;
+        }
+        for (name, v) in [
+            ("heave_filter_delta_t", self.heave_filter_delta_t),
+            ("heave_filter_delta_t_accel", self.heave_filter_delta_t_accel),
+            ("heave_timeout", self.heave_timeout),
+        ] {
+            check(&format!("regulator.{name}"), v, v > 0.0, "must be positive")?;
+        }
+        check(
+            "regulator.heave_filter_alpha",
+            self.heave_filter_alpha,
+            self.heave_filter_alpha < 1.0,
+            "must be below 1",
+        )?;
+        check(
+            "regulator.heave_filter_alpha_accel",
+            self.heave_filter_alpha_accel,
+            self.heave_filter_alpha_accel < 1.0,
+            "must be below 1",
+        )?;
+        check(
+            "regulator.model_volumetric_efficiency",
+            self.model_volumetric_efficiency,
+            self.model_volumetric_efficiency > 0.0 && self.model_volumetric_efficiency <= 1.0,
+            "must be in (0, 1]",
+        )?;
+        for (name, v) in
+            [("open_loop_command", self.open_loop_command), ("open_loop_step_command", self.open_loop_step_command)]
+        {
+            check(&format!("regulator.{name}"), v, v.abs() <= 1.0, "must be within -1..1")?;
+        }
+        if self.strategy == Strategy::OpenLoop
+            && self.open_loop_profile == OpenLoopKind::Csv
+            && self.open_loop_csv.is_empty()
+        {
+            return Err(ParamError::invalid("regulator.open_loop_csv", "", "the csv profile needs a file"));
+        }
+        Ok(())
+    }
+
+    /// The open-loop profile; `csv` is the text of `open_loop_csv` when that profile is chosen.
+    pub fn open_loop(&self, csv: Option<&str>) -> Result<OpenLoopProfile, ParamError> {
+        Ok(match self.open_loop_profile {
+            OpenLoopKind::Constant => OpenLoopProfile::Constant(self.open_loop_command),
+            OpenLoopKind::Step => OpenLoopProfile::Step {
+                time: self.open_loop_step_time,
+                before: self.open_loop_command,
+                after: self.open_loop_step_command,
+            },
+            OpenLoopKind::Csv => OpenLoopProfile::parse_csv(
+                csv.ok_or_else(|| {
+                    ParamError::invalid("regulator.open_loop_csv", &self.open_loop_csv, "file not read")
+                })?,
+                &self.open_loop_csv,
+            )?,
+        })
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Holding the hook (no valid heave): feedback only.
+    Hold,
+    /// Compensating heave.
+    Ahc,
+    OpenLoop,
+}
+
+/// A heave sample as the regulator receives it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeaveInput {
+    /// m, up.
+    pub z: f64,
+    /// m/s and m/s^2 when the source measures them (needed by `measured`).
+    pub rate: Option<f64>,
+    pub accel: Option<f64>,
+    pub valid: bool,
+    /// Time of the sample, s.
+    pub stamp: f64,
+}
+
+/// Everything the regulator reads in one cycle (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RegulatorInput {
+    pub heave: Option<HeaveInput>,
+    pub p_supply: f64,
+    pub p_a: f64,
+    pub p_b: f64,
+    /// From the encoder, rad and rad/s.
+    pub motor_angle: f64,
+    pub motor_speed: f64,
+}
+
+/// One cycle's result.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RegulatorOutput {
+    /// Spool demand after linearisation, -1..1.
+    pub demand: f64,
+    /// Feedforward and feedback contributions before linearisation.
+    pub ffw: f64,
+    pub fb: f64,
+    pub mode: Mode,
+    /// Hook position reference and error, m (up).
+    pub setpoint: f64,
+    pub deviation: f64,
+    pub heave_valid: bool,
+}
+
+#[derive(Debug, Clone)]
+pub struct Regulator {
+    p: RegulatorParams,
+    model: WinchModel,
+    linearization: Linearization,
+    open_loop: OpenLoopProfile,
+    travel_per_rad: f64,
+    pi: Pi,
+    true_heave: TrueHeave,
+    pressure_filters: [LowPass; 3],
+    /// Reference = offset - heave; the offset makes a resume jump-free.
+    offset: f64,
+    held_setpoint: Option<f64>,
+    /// The last reference in AHC mode (what a hold keeps).
+    last_setpoint: Option<f64>,
+}
+
+impl Regulator {
+    /// `travel_per_rad`: hook travel per motor radian, m/rad (the encoder
+    /// calibration of Table 7.8, check 5).
+    pub fn new(
+        p: &RegulatorParams,
+        model: WinchModel,
+        linearization: Linearization,
+        open_loop: OpenLoopProfile,
+        travel_per_rad: f64,
+    ) -> Result<Self, ParamError> {
+        p.validate()?;
+        let tau = p.pressure_filter_time;
+        Ok(Regulator {
+            pi: Pi::new(p.kp, p.ti),
+            true_heave: TrueHeave::new(
+                p.heave_filter_delta_t,
+                p.heave_filter_alpha,
+                p.heave_filter_delta_t_accel,
+                p.heave_filter_alpha_accel,
+            ),
+            pressure_filters: [LowPass::new(tau), LowPass::new(tau), LowPass::new(tau)],
+            p: p.clone(),
+            model,
+            linearization,
+            open_loop,
+            travel_per_rad,
+            offset: 0.0,
+            held_setpoint: None,
+            last_setpoint: None,
+        })
+    }
+
+    pub fn params(&self) -> &RegulatorParams {
+        &self.p
+    }
+
+    /// Applies new gains and filter settings at run time (e.g. from `ros2 param set`).
+    pub fn set_params(&mut self, p: &RegulatorParams) -> Result<(), ParamError> {
+        p.validate()?;
+        self.pi.set_gains(p.kp, p.ti);
+        self.p = p.clone();
+        Ok(())
+    }
+
+    pub fn reset(&mut self) {
+        self.pi.reset();
+        self.true_heave.reset();
+        self.pressure_filters.iter_mut().for_each(LowPass::reset);
+        self.offset = 0.0;
+        self.held_setpoint = None;
+        self.last_setpoint = None;
+    }
+
+    pub fn update(&mut self, t: f64, dt: f64, input: &RegulatorInput) -> RegulatorOutput {
+        let hook = input.motor_angle * self.travel_per_rad;
+        let hook_speed = input.motor_speed * self.travel_per_rad;
+        if self.p.strategy == Strategy::OpenLoop {
+            let c = self.open_loop.command(t).clamp(-1.0, 1.0);
+            return RegulatorOutput {
+                demand: c,
+                ffw: c,
+                fb: 0.0,
+                mode: Mode::OpenLoop,
+                setpoint: hook,
+                deviation: 0.0,
+                heave_valid: input.heave.is_some_and(|h| h.valid),
+            };
+        }
+        let heave = input.heave.filter(|h| h.valid && t - h.stamp <= self.p.heave_timeout && h.z.is_finite());
+        let pressures = [input.p_supply, input.p_a, input.p_b].map(|p| if p.is_finite() { p } else { 0.0 });
+        let [ps, pa, pb] = [0, 1, 2].map(|k| self.pressure_filters[k].update(pressures[k], dt));
+
+        let (setpoint, ffw, v_ref, mode) = match heave {
+            Some(h) => {
+                let (z, rate, accel) = self.heave_motion(t, dt, &h);
+                if let Some(held) = self.held_setpoint.take() {
+                    self.offset = held + z;
+                }
+                let v_req = -rate;
+                let a_req = -accel;
+                let vel = match self.p.strategy {
+                    Strategy::ConstantFfw => self.p.ffw_gain * v_req,
+                    Strategy::HoistLowerFfw => {
+                        v_req * if v_req >= 0.0 { self.p.ffw_gain_hoist } else { self.p.ffw_gain_lower }
+                    }
+                    Strategy::ModelFfw | Strategy::Enhanced => self.model.flow_fraction(v_req, ps, pa, pb),
+                    Strategy::OpenLoop => unreachable!("handled above"),
+                };
+                let lim_v = self.p.ffw_velocity_limit;
+                let lim_a = self.p.ffw_accel_limit;
+                let ffw = vel.clamp(-lim_v, lim_v) + (self.p.acc_ffw_gain * a_req).clamp(-lim_a, lim_a);
+                let setpoint = self.offset - z;
+                self.last_setpoint = Some(setpoint);
+                (setpoint, ffw, v_req, Mode::Ahc)
+            }
+            None => {
+                let held = *self.held_setpoint.get_or_insert(self.last_setpoint.unwrap_or(hook));
+                (held, 0.0, 0.0, Mode::Hold)
+            }
+        };
+        let error = setpoint - hook;
+        let pi = self.pi.update(error, dt);
+        let velocity_fb = if self.p.strategy == Strategy::Enhanced { self.p.kv * (v_ref - hook_speed) } else { 0.0 };
+        let fb = pi.total() + velocity_fb;
+        let raw = ffw + fb;
+        let limit = self.p.output_limit;
+        if raw.abs() > limit {
+            self.pi.unwind_if_pushing(raw.signum());
+        }
+        let total = raw.clamp(-limit, limit);
+        let demand = if self.p.linearize { self.linearization.spool_command(total) } else { total };
+        RegulatorOutput { demand, ffw, fb, mode, setpoint, deviation: error, heave_valid: heave.is_some() }
+    }
+
+    /// Heave position, rate and acceleration as the strategy uses them.
+    fn heave_motion(&mut self, t: f64, dt: f64, h: &HeaveInput) -> (f64, f64, f64) {
+        let (f_rate, f_accel) = self.true_heave.update(t, h.z, dt);
+        let measured = self.p.heave_rate_source == HeaveRateSource::Measured || self.p.strategy == Strategy::Enhanced;
+        let (rate, accel) = match (measured, h.rate) {
+            (true, Some(r)) => (r, h.accel.unwrap_or(f_accel)),
+            _ => (f_rate, f_accel),
+        };
+        if self.p.strategy == Strategy::Enhanced {
+            let lt = self.p.lead_time + (t - h.stamp);
+            (h.z + rate * lt + 0.5 * accel * lt * lt, rate + accel * lt, accel)
+        } else {
+            (h.z, rate, accel)
+        }
+    }
+}

@@ -1,0 +1,178 @@
+//! The winch plant simulator: one module per component of the thesis model,
+//! assembled in [`winch`], integrated by the Rosenbrock solver, read through
+//! the rig's sensors.
+
+pub mod drum;
+pub mod fluid;
+pub mod gearbox;
+pub mod hose;
+pub mod hpu;
+pub mod motor;
+pub mod orifice;
+pub mod payload;
+pub mod sensors;
+pub mod sheave;
+pub mod valve;
+pub mod winch;
+pub mod wire;
+
+use crate::config::Config;
+use crate::error::StepError;
+use crate::heave::{Application, Heave, HeaveSample, HeaveSegment};
+use crate::params::ParamError;
+use crate::solver::{Rosenbrock, StepStats, Tolerance};
+use sensors::{Measurements, Sensors};
+use valve::ElectricalSignal;
+use winch::{idx, State, Winch, WinchOutputs, N};
+
+/// Simulator ground truth, apart from what a rig could measure.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Truth {
+    /// Payload height in the earth frame, m (zero = unstretched wire at start).
+    pub payload_z: f64,
+    /// m/s.
+    pub payload_velocity: f64,
+    /// Payload displacement from its rest position at start, m.
+    pub displacement: f64,
+    /// Spool position, -1..1.
+    pub spool: f64,
+    /// Motor angle, rad; speed, rad/s.
+    pub motor_angle: f64,
+    pub motor_speed: f64,
+    /// Line pressures at the valve ports, Pa.
+    pub p_line_a: f64,
+    pub p_line_b: f64,
+    pub outputs: WinchOutputs,
+}
+
+/// The plant: read its sensors, write the valve signal, advance in time.
+#[derive(Debug, Clone)]
+pub struct Plant {
+    winch: Winch,
+    sensors: Sensors,
+    state: State,
+    t: f64,
+    solver: Rosenbrock<N>,
+    /// The vessel's heave (vessel application only) and its last sample.
+    vessel: Option<(Heave, HeaveSample)>,
+    rest_z: f64,
+}
+
+impl Plant {
+    pub fn new(cfg: &Config) -> Result<Self, ParamError> {
+        let fluid = &cfg.fluid;
+        let wire = wire::Wire::new(&cfg.wire)?;
+        let winch = Winch {
+            valve: valve::Valve::new(&cfg.valve, fluid)?,
+            hose: hose::Hose::new(&cfg.hose, fluid)?,
+            motor: motor::Motor::new(&cfg.motor, fluid.vapour_pressure)?,
+            gearbox: gearbox::Gearbox::new(&cfg.gearbox)?,
+            drum: drum::Drum::new(&cfg.drum, cfg.wire.diameter, cfg.wire.mass_per_length)?,
+            sheave: sheave::Sheave::new(&cfg.sheave)?,
+            payload: payload::Payload::new(&cfg.payload, wire.mass, cfg.gravity)?,
+            wire,
+            gravity: cfg.gravity,
+            supply_pressure: cfg.hpu.supply_pressure,
+            tank_pressure: cfg.hpu.tank_pressure,
+            spool_reference: 0.0,
+            brake: false,
+            heave: None,
+        };
+        let vessel = match cfg.heave.application {
+            Application::Vessel => {
+                let mut h = Heave::new(&cfg.heave)?;
+                let first = h.sample(0.0);
+                Some((h, first))
+            }
+            Application::Rig => None,
+        };
+        let state = winch.rest_state();
+        let solver = Rosenbrock::new(cfg.solver.tolerance(winch.travel_per_rad()), cfg.solver.max_step);
+        Ok(Plant { rest_z: state[idx::Z], sensors: Sensors::new(&cfg.sensors)?, winch, state, t: 0.0, solver, vessel })
+    }
+
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// The model, for inspection (verification, tests).
+    pub fn winch(&self) -> &Winch {
+        &self.winch
+    }
+
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// Replaces the state (tests and verification start from chosen states).
+    pub fn set_state(&mut self, x: State) {
+        self.state = x;
+    }
+
+    /// Holds the valve's electrical input until the next write.
+    pub fn write(&mut self, signal: &ElectricalSignal) {
+        self.winch.spool_reference = self.winch.valve.reference(signal);
+    }
+
+    /// Engages or releases the brake on the drum (the rig's brake circuit).
+    pub fn set_brake(&mut self, engaged: bool) {
+        self.winch.brake = engaged;
+        if engaged {
+            self.state[idx::SPEED] = 0.0;
+        }
+    }
+
+    /// Integrates over `dt` with the inputs held.
+    pub fn advance(&mut self, dt: f64) -> Result<(), StepError> {
+        if let Some((heave, start)) = &mut self.vessel {
+            let end = heave.sample(self.t + dt);
+            self.winch.heave = Some(HeaveSegment::new(self.t, dt, *start, end));
+            *start = end;
+        }
+        self.solver.advance(&self.winch, self.t, &mut self.state, dt)?;
+        self.t += dt;
+        if self.state.iter().any(|v| !v.is_finite()) {
+            return Err(StepError::NonFinite { t: self.t, state: "plant state" });
+        }
+        Ok(())
+    }
+
+    /// What the rig's sensors read now.
+    pub fn read(&self) -> Measurements {
+        let x = &self.state;
+        let out = self.winch.outputs(self.t, x);
+        self.sensors.measure(
+            self.winch.supply_pressure,
+            self.winch.tank_pressure,
+            out.p_motor_a,
+            out.p_motor_b,
+            x[idx::ANGLE],
+            x[idx::SPEED],
+            x[idx::SPOOL],
+        )
+    }
+
+    pub fn truth(&self) -> Truth {
+        let x = &self.state;
+        Truth {
+            payload_z: x[idx::Z],
+            payload_velocity: x[idx::VELOCITY],
+            displacement: x[idx::Z] - self.rest_z,
+            spool: x[idx::SPOOL],
+            motor_angle: x[idx::ANGLE],
+            motor_speed: x[idx::SPEED],
+            p_line_a: x[idx::P_A],
+            p_line_b: x[idx::P_B],
+            outputs: self.winch.outputs(self.t, x),
+        }
+    }
+
+    pub fn solver_stats(&self) -> StepStats {
+        self.solver.stats
+    }
+
+    /// Solver tolerance and largest step (for accuracy studies).
+    pub fn set_solver(&mut self, tolerance: Tolerance<N>, max_step: f64) {
+        self.solver = Rosenbrock::new(tolerance, max_step);
+    }
+}

@@ -1,0 +1,233 @@
+//! Parker F12-60 bent-axis motor (section 3.4, 4.5.1, 6.5.2; Appendix A
+//! "Hydraulic Motor"): displacement, direction-dependent volumetric and
+//! hydro-mechanical efficiency (eq 4.42/4.43 hoisting, 4.46/4.47 lowering,
+//! blended with tanh as eq 6.10 does), internal and external leakage
+//! (eq 4.37-4.39), the calibrated friction model (eq 8.1 / 8.4), inertia,
+//! and the cavitation factor of the Appendix block.
+//!
+//! Positive speed hoists; flow enters port A and leaves port B.
+
+use crate::params::{check, ParamError};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// `motor.*` (defaults: calibrated model, chapter 8).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MotorParams {
+    /// m^3 per revolution (59.8 cm^3/rev, Table 3.2).
+    pub displacement: f64,
+    /// eta_vM: 0.96 (chapter 6), 0.975 (calibrated).
+    pub volumetric_efficiency: f64,
+    /// eta_hmM: 0.96 (chapter 6); 1 when the friction model replaces it (chapter 8).
+    pub hydromechanical_efficiency: f64,
+    /// Viscous friction B of eq 8.1/8.4, N m s/rad (0.009; per rad/s, thesis-decisions).
+    pub viscous_friction: f64,
+    /// Coulomb friction M_C of eq 8.1/8.4, N m (18.3).
+    pub coulomb_friction: f64,
+    /// Cross-port leakage conductance, m^3/(s Pa) (K_im/mu of eq 4.37).
+    pub internal_leakage: f64,
+    /// Leakage conductance of each chamber to the case drain at tank pressure,
+    /// m^3/(s Pa) (K_em of eq 4.38/4.39; the thesis did not publish its value).
+    pub external_leakage: f64,
+    /// kg m^2 (Table 3.2).
+    pub inertia: f64,
+    /// Gain k of the tanh(k w) direction switches, s/rad (1e3 in the thesis).
+    pub switch_gain: f64,
+}
+
+impl Default for MotorParams {
+    fn default() -> Self {
+        MotorParams {
+            displacement: 59.8e-6,
+            volumetric_efficiency: 0.975,
+            hydromechanical_efficiency: 1.0,
+            viscous_friction: 0.009,
+            coulomb_friction: 18.3,
+            internal_leakage: 0.0,
+            external_leakage: 0.0,
+            inertia: 0.005,
+            switch_gain: 1e3,
+        }
+    }
+}
+
+impl MotorParams {
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check("motor.displacement", self.displacement, self.displacement > 0.0, "must be positive")?;
+        for (name, v) in [
+            ("volumetric_efficiency", self.volumetric_efficiency),
+            ("hydromechanical_efficiency", self.hydromechanical_efficiency),
+        ] {
+            check(&format!("motor.{name}"), v, v > 0.0 && v <= 1.0, "must be in (0, 1]")?;
+        }
+        for (name, v) in [
+            ("viscous_friction", self.viscous_friction),
+            ("coulomb_friction", self.coulomb_friction),
+            ("internal_leakage", self.internal_leakage),
+            ("external_leakage", self.external_leakage),
+        ] {
+            check(&format!("motor.{name}"), v, v >= 0.0, "must not be negative")?;
+        }
+        check("motor.inertia", self.inertia, self.inertia > 0.0, "must be positive")?;
+        check("motor.switch_gain", self.switch_gain, self.switch_gain > 0.0, "must be positive")
+    }
+}
+
+/// A value and its derivative with respect to one variable.
+pub type WithSlope = (f64, f64);
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Motor {
+    /// Displacement per radian D_M / 2 pi, m^3/rad.
+    pub displacement_per_rad: f64,
+    eta_v: f64,
+    eta_hm: f64,
+    viscous: f64,
+    coulomb: f64,
+    pub internal_leakage: f64,
+    pub external_leakage: f64,
+    pub inertia: f64,
+    switch_gain: f64,
+    vapour_pressure: f64,
+}
+
+impl Motor {
+    pub fn new(p: &MotorParams, vapour_pressure: f64) -> Result<Self, ParamError> {
+        p.validate()?;
+        Ok(Motor {
+            displacement_per_rad: p.displacement / (2.0 * PI),
+            eta_v: p.volumetric_efficiency,
+            eta_hm: p.hydromechanical_efficiency,
+            viscous: p.viscous_friction,
+            coulomb: p.coulomb_friction,
+            internal_leakage: p.internal_leakage,
+            external_leakage: p.external_leakage,
+            inertia: p.inertia,
+            switch_gain: p.switch_gain,
+            vapour_pressure,
+        })
+    }
+
+    /// Hoisting share s = (tanh(k w) + 1) / 2: 1 hoisting, 0 lowering.
+    pub fn hoisting_share(&self, w: f64) -> WithSlope {
+        direction_blend(self.switch_gain, w)
+    }
+
+    /// Flow per ideal flow: 1/eta_v hoisting (eq 4.42), eta_v lowering (eq 4.46).
+    pub fn flow_factor(&self, w: f64) -> WithSlope {
+        blend_between(self.hoisting_share(w), self.eta_v, 1.0 / self.eta_v)
+    }
+
+    /// Torque per ideal torque: eta_hm hoisting (eq 4.43), 1/eta_hm lowering (eq 4.47).
+    pub fn torque_factor(&self, w: f64) -> WithSlope {
+        blend_between(self.hoisting_share(w), 1.0 / self.eta_hm, self.eta_hm)
+    }
+
+    /// Friction torque against the motion, eq 8.4: B w + M_C tanh(k w).
+    pub fn friction(&self, w: f64) -> WithSlope {
+        let th = (self.switch_gain * w).tanh();
+        (self.viscous * w + self.coulomb * th, self.viscous + self.coulomb * self.switch_gain * (1.0 - th * th))
+    }
+
+    /// The Appendix motor's cavitation factor: from 0 at the vapour pressure to
+    /// 1 at 0 Pa gauge, linearly (the block's missing equation,
+    /// thesis-decisions), limited by the lower of the two chamber pressures.
+    /// Returns (factor, d/dp_a, d/dp_b).
+    pub fn cavitation_factor(&self, p_a: f64, p_b: f64) -> (f64, f64, f64) {
+        let port = |p: f64| {
+            let f = 1.0 - p / self.vapour_pressure;
+            if f >= 1.0 {
+                (1.0, 0.0)
+            } else if f <= 0.0 {
+                (0.0, 0.0)
+            } else {
+                (f, -1.0 / self.vapour_pressure)
+            }
+        };
+        let (fa, da) = port(p_a);
+        let (fb, db) = port(p_b);
+        if fa <= fb {
+            (fa, da, 0.0)
+        } else {
+            (fb, 0.0, db)
+        }
+    }
+}
+
+/// s = (tanh(k w) + 1) / 2 and ds/dw.
+pub fn direction_blend(gain: f64, w: f64) -> WithSlope {
+    let th = (gain * w).tanh();
+    (0.5 * th + 0.5, 0.5 * gain * (1.0 - th * th))
+}
+
+/// `lowering + s (hoisting - lowering)`, the form of eq 6.10, with its slope.
+pub fn blend_between((s, ds): WithSlope, lowering: f64, hoisting: f64) -> WithSlope {
+    (lowering + s * (hoisting - lowering), ds * (hoisting - lowering))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::units::from_bar;
+
+    fn catalogue() -> Motor {
+        let p = MotorParams {
+            volumetric_efficiency: 0.96,
+            hydromechanical_efficiency: 0.96,
+            viscous_friction: 0.0,
+            coulomb_friction: 0.0,
+            ..MotorParams::default()
+        };
+        Motor::new(&p, -0.999e5).unwrap()
+    }
+
+    #[test]
+    fn energy_balance_motoring_and_pumping() {
+        // Hoisting (positive load): shaft power = eta_v eta_hm * hydraulic power, eq 4.35.
+        let m = catalogue();
+        let (w, dp) = (100.0, from_bar(115.0));
+        let q = m.flow_factor(w).0 * m.displacement_per_rad * w;
+        let torque = m.torque_factor(w).0 * m.displacement_per_rad * dp;
+        assert!((torque * w / (dp * q) - 0.96 * 0.96).abs() < 1e-9, "motoring efficiency {}", torque * w / (dp * q));
+        // Lowering (negative load): the load drives the motor as a pump,
+        // hydraulic power out = eta_v eta_hm * shaft power in.
+        let w = -100.0;
+        let q = m.flow_factor(w).0 * m.displacement_per_rad * w;
+        let torque = m.torque_factor(w).0 * m.displacement_per_rad * dp;
+        assert!(((dp * q) / (torque * w) - 0.96 * 0.96).abs() < 1e-9);
+    }
+
+    #[test]
+    fn calibrated_friction_is_eq_8_4() {
+        let m = Motor::new(&MotorParams::default(), -0.999e5).unwrap();
+        let (t, _) = m.friction(10.0);
+        assert!((t - (0.009 * 10.0 + 18.3)).abs() < 1e-9);
+        assert!((m.friction(-10.0).0 + t).abs() < 1e-12);
+        // 18.3 N m is the ~20 bar of section 8.4.1: 2 pi M / D = 19.2 bar.
+        let dp = 2.0 * PI * 18.3 / 59.8e-6;
+        assert!((dp / 1e5 - 19.23).abs() < 0.01);
+    }
+
+    #[test]
+    fn cavitation_factor_runs_from_vapour_to_zero_gauge() {
+        let m = catalogue();
+        assert_eq!(m.cavitation_factor(1e5, 2e5).0, 1.0);
+        assert_eq!(m.cavitation_factor(-0.999e5, 2e5).0, 0.0);
+        assert!((m.cavitation_factor(1e5, -0.4995e5).0 - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn slopes_match_finite_differences() {
+        let m = Motor::new(&MotorParams::default(), -0.999e5).unwrap();
+        for w in [-0.01, -0.0005, 0.0, 0.0007, 0.3] {
+            let h = 1e-7;
+            for f in [Motor::flow_factor, Motor::torque_factor, Motor::friction] {
+                let num = (f(&m, w + h).0 - f(&m, w - h).0) / (2.0 * h);
+                let ana = f(&m, w).1;
+                // Central differences carry ~1e-8 of round-off here.
+                assert!((ana - num).abs() <= 1e-5 * num.abs() + 1e-7, "w {w}: {ana} vs {num}");
+            }
+        }
+    }
+}

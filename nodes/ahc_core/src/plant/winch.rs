@@ -1,0 +1,371 @@
+//! The assembled hydro-mechanical model of Fig 6.18: valve, two hose lines,
+//! motor, gearbox, drum, rigid wire section 1 and sheave as one rotating
+//! chain, elastic wire section 2 and payload. It implements [`System`] with
+//! an analytic Jacobian (checked against finite differences in the tests).
+//!
+//! State (SI): spool position and velocity, line pressures A and B at the
+//! valve, motor angle and speed, payload height and velocity.
+//!
+//! The chain's equation of motion, referred to the motor shaft, follows from
+//! the Appendix gear blocks (output torque = i u_0 x input torque, eq 6.10,
+//! applied to everything downstream of the gearbox, inertia included):
+//!
+//!   (J_m + J_g + J_ds / (i^2 u_0)) w' = T_m - T_fric - (F_2u r_d + T_f r_d / r_sh) / (i u_0)
+//!
+//! with J_ds = J_drum + J_sheave (r_d / r_sh)^2 (eq 6.4/6.5).
+
+use super::{
+    drum::Drum, gearbox::Gearbox, hose::Hose, motor::Motor, payload::Payload, sheave::Sheave, valve::Valve, wire::Wire,
+};
+use crate::heave::HeaveSegment;
+use crate::solver::{Linearization, System};
+use nalgebra::{SMatrix, SVector};
+
+/// Number of states.
+pub const N: usize = 8;
+pub type State = SVector<f64, N>;
+pub type Jacobian = SMatrix<f64, N, N>;
+
+/// Indices into the state vector.
+pub mod idx {
+    pub const SPOOL: usize = 0;
+    pub const SPOOL_RATE: usize = 1;
+    pub const P_A: usize = 2;
+    pub const P_B: usize = 3;
+    pub const ANGLE: usize = 4;
+    pub const SPEED: usize = 5;
+    pub const Z: usize = 6;
+    pub const VELOCITY: usize = 7;
+}
+use idx::*;
+
+/// Everything the model computes at one instant that is worth reporting.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct WinchOutputs {
+    /// Pressure at motor port A / B, Pa (what PT4 / PT3 see).
+    pub p_motor_a: f64,
+    pub p_motor_b: f64,
+    /// Flow into motor port A, m^3/s (positive hoisting).
+    pub motor_flow: f64,
+    /// Hydraulic torque on the motor shaft, N m (eq 4.43/4.47 or with friction apart).
+    pub motor_torque: f64,
+    /// Friction torque of the motor, N m (eq 8.4).
+    pub friction_torque: f64,
+    /// Tension of wire section 2, N.
+    pub wire_force: f64,
+    /// Load torque on the drum from wire and sheave friction, N m.
+    pub drum_torque: f64,
+    /// Flow into line A / B from the valve, m^3/s.
+    pub valve_flow_a: f64,
+    pub valve_flow_b: f64,
+    /// Flow drawn from the supply, m^3/s.
+    pub supply_flow: f64,
+    /// Heave applied to the sheave, m (zero on the rig).
+    pub heave: f64,
+}
+
+/// The plant model with its inputs for the current interval.
+#[derive(Debug, Clone)]
+pub struct Winch {
+    pub valve: Valve,
+    pub hose: Hose,
+    pub motor: Motor,
+    pub gearbox: Gearbox,
+    pub drum: Drum,
+    pub sheave: Sheave,
+    pub wire: Wire,
+    pub payload: Payload,
+    pub gravity: f64,
+    pub supply_pressure: f64,
+    pub tank_pressure: f64,
+    /// Spool reference, -1..1, held over the interval.
+    pub spool_reference: f64,
+    /// Brake engaged: the chain is held still.
+    pub brake: bool,
+    /// Vessel heave acting on the sheave over the interval (`None` on the rig).
+    pub heave: Option<HeaveSegment>,
+}
+
+struct Evaluation {
+    f: State,
+    jac: Jacobian,
+    /// df/dt at fixed state: the vessel heave moving the sheave.
+    dfdt: Option<State>,
+    out: WinchOutputs,
+}
+
+impl Winch {
+    /// Hook (wire) travel per motor radian, m/rad: r_d / i.
+    pub fn travel_per_rad(&self) -> f64 {
+        self.drum.radius / self.gearbox.ratio
+    }
+
+    /// The state at rest with the valve closed: payload hanging at its static
+    /// stretch (eq 6.3) and the line pressures holding the load from the
+    /// symmetric null p_A + p_B = p_s + p_T (thesis-decisions).
+    pub fn rest_state(&self) -> State {
+        let mut x = State::zeros();
+        x[Z] = -self.payload.net_weight / self.wire.stiffness;
+        let upper = self.payload.net_weight + self.wire.upper_weight(self.gravity);
+        let (u0, _) = self.gearbox.torque_factor(0.0);
+        let load = upper * self.drum.radius / (self.gearbox.ratio * u0);
+        let dp = load / (self.motor.displacement_per_rad * self.motor.torque_factor(0.0).0);
+        let sum = self.supply_pressure + self.tank_pressure;
+        x[P_A] = 0.5 * (sum + dp);
+        x[P_B] = 0.5 * (sum - dp);
+        x
+    }
+
+    pub fn outputs(&self, t: f64, x: &State) -> WinchOutputs {
+        self.evaluate(t, x).out
+    }
+
+    fn evaluate(&self, t: f64, x: &State) -> Evaluation {
+        let (m, hose) = (&self.motor, &self.hose);
+        let (xs, vs, pa, pb, th, w, z, v) =
+            (x[SPOOL], x[SPOOL_RATE], x[P_A], x[P_B], x[ANGLE], x[SPEED], x[Z], x[VELOCITY]);
+        let (ps, pt) = (self.supply_pressure, self.tank_pressure);
+        let mut f = State::zeros();
+        let mut j = Jacobian::zeros();
+
+        // Spool.
+        let sr = self.valve.spool.rates(xs, vs, self.spool_reference);
+        f[SPOOL] = sr.dx;
+        j[(SPOOL, SPOOL_RATE)] = 1.0;
+        f[SPOOL_RATE] = sr.dv;
+        j[(SPOOL_RATE, SPOOL)] = sr.ddv_dx;
+        j[(SPOOL_RATE, SPOOL_RATE)] = sr.ddv_dv;
+
+        // Valve into the lines; motor flows out of them (leakage at line pressure).
+        let vf = self.valve.flows(xs, ps, pt, pa, pb);
+        let (fac, dfac_a, dfac_b) = m.cavitation_factor(pa, pb);
+        let (ef, def) = m.flow_factor(w);
+        let d = m.displacement_per_rad;
+        let q_geo = ef * fac * d * w;
+        let (dgeo_a, dgeo_b, dgeo_w) = (ef * d * w * dfac_a, ef * d * w * dfac_b, fac * d * (ef + def * w));
+        let (gi, ge) = (m.internal_leakage, m.external_leakage);
+        let q_cross = gi * (pa - pb);
+        // Into port A from line A; out of port B into line B.
+        let q_ma = q_geo + q_cross + ge * (pa - pt);
+        let (dma_a, dma_b, dma_w) = (dgeo_a + gi + ge, dgeo_b - gi, dgeo_w);
+        let q_mb = q_geo + q_cross - ge * (pb - pt);
+        let (dmb_a, dmb_b, dmb_w) = (dgeo_a + gi, dgeo_b - gi - ge, dgeo_w);
+
+        // Hoses: motor port pressures behind the laminar resistance.
+        let r = hose.resistance;
+        let (p_ma, p_mb) = (pa - r * q_ma, pb + r * q_mb);
+        let dpm = p_ma - p_mb;
+        let ddpm_a = 1.0 - r * dma_a - r * dmb_a;
+        let ddpm_b = -r * dma_b - 1.0 - r * dmb_b;
+        let ddpm_w = -r * dma_w - r * dmb_w;
+
+        // Pressure build-up in each line, eq 4.67.
+        let k = hose.stiffness;
+        f[P_A] = k * (vf.q_a - q_ma);
+        j[(P_A, SPOOL)] = k * vf.dqa_dx;
+        j[(P_A, P_A)] = k * (vf.dqa_dpa - dma_a);
+        j[(P_A, P_B)] = -k * dma_b;
+        j[(P_A, SPEED)] = -k * dma_w;
+        f[P_B] = k * (vf.q_b + q_mb);
+        j[(P_B, SPOOL)] = k * vf.dqb_dx;
+        j[(P_B, P_B)] = k * (vf.dqb_dpb + dmb_b);
+        j[(P_B, P_A)] = k * dmb_a;
+        j[(P_B, SPEED)] = k * dmb_w;
+
+        // Motor torque and friction.
+        let (et, det) = m.torque_factor(w);
+        let tm = fac * d * dpm * et;
+        let dtm_a = d * et * (dfac_a * dpm + fac * ddpm_a);
+        let dtm_b = d * et * (dfac_b * dpm + fac * ddpm_b);
+        let dtm_w = fac * d * (ddpm_w * et + dpm * det);
+        let (tf, dtf) = m.friction(w);
+
+        // Wire section 2 between sheave (moving with the vessel heave) and payload.
+        let travel = self.travel_per_rad();
+        let heave = self.heave.map(|s| s.at(t)).unwrap_or_default();
+        let wf = self.wire.force(th * travel + heave.z - z, w * travel + heave.rate - v);
+        let (df_th, df_w, df_z, df_v) = (wf.d_elongation * travel, wf.d_rate * travel, -wf.d_elongation, -wf.d_rate);
+        let upper = wf.force + self.wire.upper_weight(self.gravity);
+
+        // Sheave friction and the load torque on the drum.
+        let (rd, rsh, i) = (self.drum.radius, self.sheave.radius, self.gearbox.ratio);
+        let w_sheave_per_w = travel / rsh;
+        let sf = self.sheave.friction(upper, w * w_sheave_per_w, self.gravity);
+        let drum_torque = upper * rd + sf.torque * rd / rsh;
+        let ddrum_df = rd + sf.d_force * rd / rsh;
+        let ddrum_dw_direct = sf.d_speed * w_sheave_per_w * rd / rsh;
+
+        // Gearbox and the chain's equation of motion.
+        let (u0, du0) = self.gearbox.torque_factor(w);
+        let load = drum_torque / (i * u0);
+        let j_drum_side = self.drum.inertia + self.sheave.inertia * (rd / rsh).powi(2);
+        let mass = m.inertia + self.gearbox.inertia + j_drum_side / (i * i * u0);
+        let dmass_w = -j_drum_side * du0 / (i * i * u0 * u0);
+        let dload_df = ddrum_df / (i * u0);
+        let dload_w = (ddrum_dw_direct + ddrum_df * df_w) / (i * u0) - drum_torque * du0 / (i * u0 * u0);
+        let accel = (tm - tf - load) / mass;
+        let mut df_dforce = State::zeros();
+        if !self.brake {
+            f[ANGLE] = w;
+            j[(ANGLE, SPEED)] = 1.0;
+            f[SPEED] = accel;
+            j[(SPEED, P_A)] = dtm_a / mass;
+            j[(SPEED, P_B)] = dtm_b / mass;
+            j[(SPEED, SPEED)] = (dtm_w - dtf - dload_w - accel * dmass_w) / mass;
+            j[(SPEED, ANGLE)] = -dload_df * df_th / mass;
+            j[(SPEED, Z)] = -dload_df * df_z / mass;
+            j[(SPEED, VELOCITY)] = -dload_df * df_v / mass;
+            df_dforce[SPEED] = -dload_df / mass;
+        }
+
+        // Payload, eq 4.7.
+        let pl = self.payload.acceleration(wf.force, v);
+        f[Z] = v;
+        j[(Z, VELOCITY)] = 1.0;
+        f[VELOCITY] = pl.accel;
+        j[(VELOCITY, ANGLE)] = pl.d_force * df_th;
+        j[(VELOCITY, SPEED)] = pl.d_force * df_w;
+        j[(VELOCITY, Z)] = pl.d_force * df_z;
+        j[(VELOCITY, VELOCITY)] = pl.d_force * df_v + pl.d_velocity;
+        df_dforce[VELOCITY] = pl.d_force;
+
+        // df/dt = df/dF_2 (k z_h' + c z_h'') while the sheave moves with the vessel.
+        let dfdt = self.heave.map(|_| df_dforce * (wf.d_elongation * heave.rate + wf.d_rate * heave.accel));
+        Evaluation {
+            f,
+            jac: j,
+            dfdt,
+            out: WinchOutputs {
+                p_motor_a: p_ma,
+                p_motor_b: p_mb,
+                motor_flow: q_ma,
+                motor_torque: tm,
+                friction_torque: tf,
+                wire_force: wf.force,
+                drum_torque,
+                valve_flow_a: vf.q_a,
+                valve_flow_b: vf.q_b,
+                supply_flow: vf.q_supply,
+                heave: heave.z,
+            },
+        }
+    }
+}
+
+impl System<N> for Winch {
+    fn rhs(&self, t: f64, x: &State) -> State {
+        self.evaluate(t, x).f
+    }
+
+    fn linearize(&self, t: f64, x: &State) -> Linearization<N> {
+        let e = self.evaluate(t, x);
+        Linearization { f: e.f, jacobian: e.jac, dfdt: e.dfdt }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::{Config, ParamFile};
+    use crate::heave::{Application, HeaveSample};
+    use crate::plant::valve::ValveKind;
+    use crate::plant::Plant;
+    use rand::{Rng, SeedableRng};
+
+    fn winch(edit: impl FnOnce(&mut Config)) -> Winch {
+        let mut c = Config::default();
+        edit(&mut c);
+        Plant::new(&c).unwrap().winch().clone()
+    }
+
+    fn catalogue() -> Config {
+        let f = ParamFile { name: "t", text: "/**:\n  ros__parameters:\n    model: catalogue\n" };
+        Config::load(&[f], &[], "/t").unwrap()
+    }
+
+    /// Compares the analytic Jacobian with central differences at random states.
+    fn check_jacobian(w: &Winch, seed: u64) {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let rest = w.rest_state();
+        for _ in 0..200 {
+            let mut x = rest;
+            x[SPOOL] = rng.gen_range(-0.9..0.9);
+            x[SPOOL_RATE] = rng.gen_range(-20.0..20.0);
+            x[P_A] = rng.gen_range(5e5..250e5);
+            x[P_B] = rng.gen_range(5e5..250e5);
+            x[ANGLE] = rng.gen_range(-50.0..50.0);
+            // Include speeds inside the tanh switches.
+            x[SPEED] = if rng.gen_bool(0.3) { rng.gen_range(-3e-3..3e-3) } else { rng.gen_range(-140.0..140.0) };
+            x[Z] = rest[Z] + x[ANGLE] * w.travel_per_rad() + rng.gen_range(-2e-3..1e-3);
+            x[VELOCITY] = x[SPEED] * w.travel_per_rad() + rng.gen_range(-0.01..0.01);
+            let t = rng.gen_range(0.0..20.0);
+            let lin = w.linearize(t, &x);
+            for col in 0..N {
+                let h = 1e-7 * (1.0 + x[col].abs());
+                let (mut up, mut down) = (x, x);
+                up[col] += h;
+                down[col] -= h;
+                let num = (w.rhs(t, &up) - w.rhs(t, &down)) / (2.0 * h);
+                for row in 0..N {
+                    let (a, n) = (lin.jacobian[(row, col)], num[row]);
+                    // Kinks (clamps, wire slack) can sit between the two probes: skip those.
+                    let kink = (w.rhs(t, &up)[row] - lin.f[row]) - (lin.f[row] - w.rhs(t, &down)[row]);
+                    if kink.abs() > 1e-4 * (w.rhs(t, &up)[row] - w.rhs(t, &down)[row]).abs().max(1e-9) {
+                        continue;
+                    }
+                    let scale = a.abs().max(n.abs());
+                    assert!(
+                        (a - n).abs() <= 1e-4 * scale + 1e-6 * lin.f[row].abs().max(1.0),
+                        "J[{row},{col}] = {a:e}, differences {n:e} at {x:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        check_jacobian(&winch(|_| ()), 1);
+        let mut c = catalogue();
+        c.payload.mass = 2000.0;
+        check_jacobian(&Plant::new(&c).unwrap().winch().clone(), 2);
+        check_jacobian(&winch(|c| c.valve.kind = ValveKind::Pvg120), 3);
+        check_jacobian(
+            &winch(|c| {
+                c.motor.internal_leakage = 1e-12;
+                c.motor.external_leakage = 5e-13;
+                c.payload.submerged = true;
+            }),
+            4,
+        );
+    }
+
+    #[test]
+    fn time_derivative_matches_finite_differences_in_vessel_mode() {
+        let mut w = winch(|c| c.heave.application = Application::Vessel);
+        let a = HeaveSample { z: 0.3, rate: 0.5, accel: -0.2 };
+        let b = HeaveSample { z: 0.3005, rate: 0.4998, accel: -0.21 };
+        w.heave = Some(HeaveSegment::new(1.0, 1e-3, a, b));
+        let x = w.rest_state();
+        let t = 1.0004;
+        let h = 1e-7;
+        let num = (w.rhs(t + h, &x) - w.rhs(t - h, &x)) / (2.0 * h);
+        let ana = w.linearize(t, &x).dfdt.unwrap();
+        for row in 0..N {
+            assert!(
+                (ana[row] - num[row]).abs() <= 1e-5 * num[row].abs() + 1e-6,
+                "row {row}: {} vs {}",
+                ana[row],
+                num[row]
+            );
+        }
+    }
+
+    #[test]
+    fn rest_state_is_an_equilibrium() {
+        for w in [winch(|_| ()), Plant::new(&catalogue()).unwrap().winch().clone(), winch(|c| c.payload.mass = 200.0)] {
+            let f = w.rhs(0.0, &w.rest_state());
+            assert!(f.norm() < 1e-6, "f at rest = {f:?}");
+        }
+    }
+}

@@ -1,0 +1,146 @@
+//! The whole suite in one process: heave source, regulator, valve driver and
+//! plant, one tick per control period, deterministic for its configuration.
+//! Each tick reads the plant's sensors at t, runs the regulator and the
+//! driver, holds the valve signal over [t, t + dt] and integrates the plant.
+
+use crate::config::Config;
+use crate::control::{regulator_for, DriveOutput, HeaveInput, Regulator, RegulatorInput, RegulatorOutput, ValveDriver};
+use crate::error::StepError;
+use crate::heave::{Application, Heave, HeaveSample};
+use crate::params::ParamError;
+use crate::plant::sensors::Measurements;
+use crate::plant::{Plant, Truth};
+use crate::summary::{Summary, SummaryBuilder};
+
+/// What happened in one tick, at its start time (SI).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Record {
+    pub t: f64,
+    pub heave: HeaveSample,
+    pub truth: Truth,
+    pub measured: Measurements,
+    pub command: RegulatorOutput,
+    pub drive: DriveOutput,
+    /// Payload displacement from rest; on the rig, hook displacement plus the
+    /// simulated heave, as the PLC computed it. m.
+    pub deviation: f64,
+}
+
+impl Record {
+    /// The columns of `ahc sim --csv`, SI units
+    /// (s, m, m/s, m, m, -, -, Pa x4, rad/s, m^3/s, N m, N, -, -).
+    pub const CSV_HEADER: &'static str =
+        "t,heave,heave_rate,payload_z,deviation,valve_cmd,spool,p_supply,p_tank,p_a,p_b,motor_speed,motor_flow,motor_torque,wire_force,ffw,fb";
+
+    pub fn csv_row(&self) -> String {
+        let o = &self.truth.outputs;
+        let values = [
+            self.t,
+            self.heave.z,
+            self.heave.rate,
+            self.truth.payload_z,
+            self.deviation,
+            self.command.demand,
+            self.truth.spool,
+            self.measured.p_supply,
+            self.measured.p_tank,
+            o.p_motor_a,
+            o.p_motor_b,
+            self.truth.motor_speed,
+            o.motor_flow,
+            o.motor_torque,
+            o.wire_force,
+            self.command.ffw,
+            self.command.fb,
+        ];
+        values.iter().map(|v| format!("{v:.9e}")).collect::<Vec<_>>().join(",")
+    }
+}
+
+pub struct Simulation {
+    plant: Plant,
+    regulator: Regulator,
+    driver: ValveDriver,
+    /// The heave as the MRU measures it (here: exactly).
+    mru: Heave,
+    application: Application,
+    dt: f64,
+    tick: u64,
+    summary: SummaryBuilder,
+}
+
+impl Simulation {
+    /// `open_loop_csv`: the text of `regulator.open_loop_csv` when that profile is used.
+    pub fn new(cfg: &Config, open_loop_csv: Option<&str>) -> Result<Self, ParamError> {
+        Ok(Simulation {
+            plant: Plant::new(cfg)?,
+            regulator: regulator_for(cfg, open_loop_csv)?,
+            driver: ValveDriver::new(cfg.valve.kind, &cfg.driver)?,
+            mru: Heave::new(&cfg.heave)?,
+            application: cfg.heave.application,
+            dt: cfg.sim.control_period,
+            tick: 0,
+            summary: SummaryBuilder::new(cfg),
+        })
+    }
+
+    pub fn time(&self) -> f64 {
+        self.tick as f64 * self.dt
+    }
+
+    pub fn plant(&self) -> &Plant {
+        &self.plant
+    }
+
+    pub fn plant_mut(&mut self) -> &mut Plant {
+        &mut self.plant
+    }
+
+    /// One control period.
+    pub fn step(&mut self) -> Result<Record, StepError> {
+        let t = self.time();
+        let heave = self.mru.sample(t);
+        let measured = self.plant.read();
+        let input = RegulatorInput {
+            heave: Some(HeaveInput {
+                z: heave.z,
+                rate: Some(heave.rate),
+                accel: Some(heave.accel),
+                valid: true,
+                stamp: t,
+            }),
+            p_supply: measured.p_supply,
+            p_a: measured.p_a,
+            p_b: measured.p_b,
+            motor_angle: measured.motor_angle,
+            motor_speed: measured.motor_speed,
+        };
+        let command = self.regulator.update(t, self.dt, &input);
+        self.driver.command(t, command.demand);
+        let drive = self.driver.output(t);
+        let truth = self.plant.truth();
+        let deviation = match self.application {
+            Application::Vessel => truth.displacement,
+            Application::Rig => truth.displacement + heave.z,
+        };
+        let record = Record { t, heave, truth, measured, command, drive, deviation };
+        self.summary.add(&record);
+        self.plant.write(&record.drive.signal);
+        self.plant.advance(self.dt)?;
+        self.tick += 1;
+        Ok(record)
+    }
+
+    /// Runs until `duration`, handing every record to `each`.
+    pub fn run(&mut self, duration: f64, mut each: impl FnMut(&Record)) -> Result<Summary, StepError> {
+        let ticks = (duration / self.dt).round() as u64;
+        while self.tick < ticks {
+            each(&self.step()?);
+        }
+        Ok(self.summary())
+    }
+
+    pub fn summary(&self) -> Summary {
+        self.summary.finish(self.plant.solver_stats())
+    }
+}

@@ -1,0 +1,235 @@
+//! ROS3: the three-stage, third-order, L-stable Rosenbrock method with an
+//! embedded second-order error estimate (Sandu et al. 1997; coefficients as
+//! in KPP's `Ros3`). Two function evaluations, one Jacobian and one LU
+//! factorisation per step.
+
+use super::{Linearization, System};
+use crate::error::StepError;
+#[cfg(test)]
+use nalgebra::SMatrix;
+use nalgebra::{Const, DimMin, SVector};
+
+const GAMMA: f64 = 0.435_866_521_508_459;
+const A21: f64 = 1.0;
+const C21: f64 = -1.015_617_108_387_770_2;
+const C31: f64 = 4.075_995_645_253_77;
+const C32: f64 = 9.207_679_429_833_079;
+const M: [f64; 3] = [1.0, 6.169_794_704_382_824_6, -0.427_722_565_432_185_73];
+const E: [f64; 3] = [0.5, -2.907_955_871_680_547, 0.223_540_698_978_115_7];
+const ALPHA2: f64 = 0.435_866_521_508_459;
+const GAMMA_SUM: [f64; 3] = [0.435_866_521_508_459, 0.242_919_964_548_168_04, 2.185_138_002_766_405_8];
+
+/// Per-component error tolerance: |err_i| <= abs_i + rel * |x_i|.
+#[derive(Debug, Clone, Copy)]
+pub struct Tolerance<const N: usize> {
+    pub abs: SVector<f64, N>,
+    pub rel: f64,
+}
+
+/// Work counters, for benchmarks and accuracy studies.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StepStats {
+    pub accepted: u64,
+    pub rejected: u64,
+}
+
+/// Adaptive ROS3 integrator. Its step never crosses the end of the interval
+/// it is asked to advance over (the control period, where inputs change).
+#[derive(Debug, Clone)]
+pub struct Rosenbrock<const N: usize> {
+    pub tolerance: Tolerance<N>,
+    /// Largest step; also the first step tried in each interval.
+    pub max_step: f64,
+    pub min_step: f64,
+    pub stats: StepStats,
+    /// Step size that succeeded last, tried first in the next interval.
+    next_step: f64,
+}
+
+impl<const N: usize> Rosenbrock<N>
+where
+    Const<N>: DimMin<Const<N>, Output = Const<N>>,
+{
+    pub fn new(tolerance: Tolerance<N>, max_step: f64) -> Self {
+        Rosenbrock { tolerance, max_step, min_step: 1e-9, stats: StepStats::default(), next_step: max_step }
+    }
+
+    /// Advances `x` from `t` to `t + dt`, subdividing as the error estimate requires.
+    pub fn advance(
+        &mut self,
+        system: &impl System<N>,
+        t: f64,
+        x: &mut SVector<f64, N>,
+        dt: f64,
+    ) -> Result<(), StepError> {
+        let end = t + dt;
+        let mut now = t;
+        let mut h = self.next_step.min(self.max_step);
+        while now < end {
+            let remaining = end - now;
+            // Take the rest in one step if it is close to h, to avoid slivers.
+            let last = remaining <= h * 1.01;
+            let step = if last { remaining } else { h };
+            let (x_new, err) = step_ros3(system, now, x, step, &self.tolerance)?;
+            if err <= 1.0 {
+                *x = x_new;
+                now = if last { end } else { now + step };
+                self.stats.accepted += 1;
+                // Grow at most 5x; the usual 0.9 safety, order-3 exponent.
+                let grow = (0.9 * err.max(1e-12).powf(-1.0 / 3.0)).clamp(0.2, 5.0);
+                h = (step * grow).min(self.max_step);
+                if last {
+                    self.next_step = h.max(step);
+                }
+            } else {
+                self.stats.rejected += 1;
+                h = step * (0.9 * err.powf(-1.0 / 3.0)).clamp(0.1, 0.5);
+                if h < self.min_step {
+                    return Err(StepError::StepTooSmall { t: now, min_step: self.min_step });
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One ROS3 step of size h: the new state and the scaled error norm (<= 1 is acceptable).
+pub fn step_ros3<const N: usize>(
+    system: &impl System<N>,
+    t: f64,
+    x: &SVector<f64, N>,
+    h: f64,
+    tol: &Tolerance<N>,
+) -> Result<(SVector<f64, N>, f64), StepError>
+where
+    Const<N>: DimMin<Const<N>, Output = Const<N>>,
+{
+    let Linearization { f: f0, jacobian: jac, dfdt } = system.linearize(t, x);
+    // W = 1/(h gamma) I - J, factorised once for all stages.
+    let mut w = -jac;
+    let ghinv = 1.0 / (h * GAMMA);
+    for i in 0..N {
+        w[(i, i)] += ghinv;
+    }
+    let lu = w.lu();
+    let solve = |rhs: SVector<f64, N>| lu.solve(&rhs).ok_or(StepError::Singular { t });
+    let with_dfdt = |mut k: SVector<f64, N>, stage: usize| {
+        if let Some(ft) = &dfdt {
+            k += ft * (h * GAMMA_SUM[stage]);
+        }
+        k
+    };
+    let k1 = solve(with_dfdt(f0, 0))?;
+    let f2 = system.rhs(t + ALPHA2 * h, &(x + k1 * A21));
+    let k2 = solve(with_dfdt(f2 + k1 * (C21 / h), 1))?;
+    // Stage 3 evaluates f at the same point as stage 2 (A31 = A21, A32 = 0).
+    let k3 = solve(with_dfdt(f2 + k1 * (C31 / h) + k2 * (C32 / h), 2))?;
+    let x_new = x + k1 * M[0] + k2 * M[1] + k3 * M[2];
+    let err = k1 * E[0] + k2 * E[1] + k3 * E[2];
+    let mut sum = 0.0;
+    for i in 0..N {
+        let scale = tol.abs[i] + tol.rel * x[i].abs().max(x_new[i].abs());
+        sum += (err[i] / scale).powi(2);
+    }
+    let norm = (sum / N as f64).sqrt();
+    if !norm.is_finite() || x_new.iter().any(|v| !v.is_finite()) {
+        return Err(StepError::NonFinite { t, state: "Rosenbrock stage" });
+    }
+    Ok((x_new, norm))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix2, Vector2};
+
+    /// Linear test system x' = A x with a known solution.
+    struct Linear(Matrix2<f64>);
+    impl System<2> for Linear {
+        fn rhs(&self, _t: f64, x: &Vector2<f64>) -> Vector2<f64> {
+            self.0 * x
+        }
+        fn linearize(&self, t: f64, x: &Vector2<f64>) -> Linearization<2> {
+            Linearization { f: self.rhs(t, x), jacobian: self.0, dfdt: None }
+        }
+    }
+
+    /// x' = -k (x - cos t): stiff relaxation onto a moving target (non-autonomous).
+    struct Prothero(f64);
+    impl System<1> for Prothero {
+        fn rhs(&self, t: f64, x: &SVector<f64, 1>) -> SVector<f64, 1> {
+            SVector::<f64, 1>::new(-self.0 * (x[0] - t.cos()) - t.sin())
+        }
+        fn linearize(&self, t: f64, x: &SVector<f64, 1>) -> Linearization<1> {
+            Linearization {
+                f: self.rhs(t, x),
+                jacobian: SMatrix::<f64, 1, 1>::new(-self.0),
+                dfdt: Some(SVector::<f64, 1>::new(-self.0 * t.sin() - t.cos())),
+            }
+        }
+    }
+
+    fn tol2() -> Tolerance<2> {
+        Tolerance { abs: Vector2::new(1e-12, 1e-12), rel: 0.0 }
+    }
+
+    #[test]
+    fn third_order_convergence_on_an_oscillator() {
+        // Damped oscillator 10 Hz, zeta 0.1: error should fall ~8x per halving.
+        let w = 2.0 * std::f64::consts::PI * 10.0;
+        let sys = Linear(Matrix2::new(0.0, 1.0, -w * w, -2.0 * 0.1 * w));
+        let exact = |t: f64| {
+            let wd = w * (1.0f64 - 0.01).sqrt();
+            let s = 0.1 * w;
+            (-s * t).exp() * ((wd * t).cos() + s / wd * (wd * t).sin())
+        };
+        let error_with = |h: f64| {
+            let mut x = Vector2::new(1.0, 0.0);
+            let n = (0.2 / h).round() as usize;
+            for i in 0..n {
+                x = step_ros3(&sys, i as f64 * h, &x, h, &tol2()).unwrap().0;
+            }
+            (x[0] - exact(0.2)).abs()
+        };
+        let (e1, e2) = (error_with(1e-3), error_with(5e-4));
+        let order = (e1 / e2).log2();
+        assert!((2.7..3.4).contains(&order), "observed order {order:.2} (errors {e1:e}, {e2:e})");
+    }
+
+    #[test]
+    fn l_stable_on_very_stiff_decay() {
+        // lambda h = -1e6: the stiff component must be damped, not amplified.
+        let sys = Linear(Matrix2::new(-1e6, 0.0, 0.0, -1.0));
+        let (x, _) = step_ros3(&sys, 0.0, &Vector2::new(1.0, 1.0), 1.0, &tol2()).unwrap();
+        assert!(x[0].abs() < 1e-5, "stiff component {}", x[0]);
+        assert!((x[1] - (-1.0f64).exp()).abs() < 0.05, "smooth component {}", x[1]);
+    }
+
+    #[test]
+    fn non_autonomous_stiff_problem_tracks_the_exact_solution() {
+        // Exact solution x = cos t for x(0) = 1.
+        let sys = Prothero(1e5);
+        let tol = Tolerance { abs: SVector::<f64, 1>::new(1e-8), rel: 1e-8 };
+        let mut ros = Rosenbrock::new(tol, 0.01);
+        let mut x = SVector::<f64, 1>::new(1.0);
+        for i in 0..200 {
+            ros.advance(&sys, i as f64 * 0.01, &mut x, 0.01).unwrap();
+        }
+        assert!((x[0] - 2.0f64.cos()).abs() < 1e-6, "x(2) = {} vs {}", x[0], 2.0f64.cos());
+    }
+
+    #[test]
+    fn adaptive_steps_meet_the_tolerance_and_subdivide() {
+        let w = 2.0 * std::f64::consts::PI * 50.0;
+        let sys = Linear(Matrix2::new(0.0, 1.0, -w * w, -2.0 * 0.05 * w));
+        let tol = Tolerance { abs: Vector2::new(1e-7, 1e-7 * w), rel: 0.0 };
+        let mut ros = Rosenbrock::new(tol, 0.01);
+        let mut x = Vector2::new(1.0, 0.0);
+        ros.advance(&sys, 0.0, &mut x, 0.1).unwrap();
+        let s = 0.05 * w;
+        let wd = w * (1.0f64 - 0.0025).sqrt();
+        let exact = (-s * 0.1).exp() * ((wd * 0.1).cos() + s / wd * (wd * 0.1).sin());
+        assert!((x[0] - exact).abs() < 2e-5, "x = {} exact {}", x[0], exact);
+        assert!(ros.stats.accepted > 10, "should have subdivided: {:?}", ros.stats);
+    }
+}
