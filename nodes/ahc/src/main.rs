@@ -1,5 +1,6 @@
 //! `ahc`: run, verify and benchmark the AHC winch suite.
 
+mod bench_cmd;
 mod cases;
 mod sim_cmd;
 
@@ -19,6 +20,8 @@ enum Command {
     Sim(sim_cmd::SimArgs),
     /// Print the resolved parameters of a load case as a ROS 2 parameter file.
     Params(cases::CaseArgs),
+    /// Measure the real-time factor of a load case (default rig_500kg_heave1).
+    Bench(bench_cmd::BenchArgs),
 }
 
 fn main() -> ExitCode {
@@ -26,6 +29,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Sim(args) => sim_cmd::run(&args),
         Command::Params(args) => cases::print_params(&args),
+        Command::Bench(args) => bench_cmd::run(&args),
     };
     match result {
         Ok(code) => code,

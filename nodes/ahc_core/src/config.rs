@@ -110,19 +110,11 @@ pub struct SolverParams {
     pub pressure_tolerance: f64,
     /// Absolute error tolerance on payload and hook positions, m.
     pub position_tolerance: f64,
-    /// Absolute error tolerance on the spool position, -.
-    pub spool_tolerance: f64,
 }
 
 impl Default for SolverParams {
     fn default() -> Self {
-        SolverParams {
-            max_step: 1e-3,
-            relative_tolerance: 1e-4,
-            pressure_tolerance: 2e3,
-            position_tolerance: 2e-7,
-            spool_tolerance: 2e-4,
-        }
+        SolverParams { max_step: 1e-3, relative_tolerance: 1e-4, pressure_tolerance: 2e3, position_tolerance: 2e-7 }
     }
 }
 
@@ -133,7 +125,6 @@ impl SolverParams {
             ("relative_tolerance", self.relative_tolerance),
             ("pressure_tolerance", self.pressure_tolerance),
             ("position_tolerance", self.position_tolerance),
-            ("spool_tolerance", self.spool_tolerance),
         ] {
             check(&format!("solver.{name}"), v, v > 0.0, "must be positive")?;
         }
@@ -146,8 +137,6 @@ impl SolverParams {
         let angle = self.position_tolerance / travel_per_rad;
         Tolerance {
             abs: SVector::from([
-                self.spool_tolerance,
-                self.spool_tolerance * 1e3,
                 self.pressure_tolerance,
                 self.pressure_tolerance,
                 angle,

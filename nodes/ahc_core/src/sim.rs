@@ -13,7 +13,7 @@ use crate::plant::{Plant, Truth};
 use crate::summary::{Summary, SummaryBuilder};
 
 /// What happened in one tick, at its start time (SI).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Record {
     pub t: f64,
     pub heave: HeaveSample,
@@ -67,6 +67,8 @@ pub struct Simulation {
     dt: f64,
     tick: u64,
     summary: SummaryBuilder,
+    /// The last tick's record, rewritten in place each tick.
+    record: Record,
 }
 
 impl Simulation {
@@ -81,6 +83,7 @@ impl Simulation {
             dt: cfg.sim.control_period,
             tick: 0,
             summary: SummaryBuilder::new(cfg),
+            record: Record::default(),
         })
     }
 
@@ -96,11 +99,14 @@ impl Simulation {
         &mut self.plant
     }
 
-    /// One control period.
-    pub fn step(&mut self) -> Result<Record, StepError> {
+    /// One control period; returns what happened at its start.
+    pub fn step(&mut self) -> Result<&Record, StepError> {
         let t = self.time();
-        let heave = self.mru.sample(t);
-        let measured = self.plant.read();
+        let r = &mut self.record;
+        r.t = t;
+        r.heave = self.mru.sample(t);
+        r.measured = self.plant.read();
+        let (heave, measured) = (r.heave, r.measured);
         let input = RegulatorInput {
             heave: Some(HeaveInput {
                 z: heave.z,
@@ -115,27 +121,26 @@ impl Simulation {
             motor_angle: measured.motor_angle,
             motor_speed: measured.motor_speed,
         };
-        let command = self.regulator.update(t, self.dt, &input);
-        self.driver.command(t, command.demand);
-        let drive = self.driver.output(t);
-        let truth = self.plant.truth();
-        let deviation = match self.application {
-            Application::Vessel => truth.displacement,
-            Application::Rig => truth.displacement + heave.z,
+        r.command = self.regulator.update(t, self.dt, &input);
+        self.driver.command(t, r.command.demand);
+        r.drive = self.driver.output(t);
+        r.truth = self.plant.truth();
+        r.deviation = match self.application {
+            Application::Vessel => r.truth.displacement,
+            Application::Rig => r.truth.displacement + heave.z,
         };
-        let record = Record { t, heave, truth, measured, command, drive, deviation };
-        self.summary.add(&record);
-        self.plant.write(&record.drive.signal);
+        self.summary.add(r);
+        self.plant.write(&r.drive.signal);
         self.plant.advance(self.dt)?;
         self.tick += 1;
-        Ok(record)
+        Ok(&self.record)
     }
 
     /// Runs until `duration`, handing every record to `each`.
     pub fn run(&mut self, duration: f64, mut each: impl FnMut(&Record)) -> Result<Summary, StepError> {
         let ticks = (duration / self.dt).round() as u64;
         while self.tick < ticks {
-            each(&self.step()?);
+            each(self.step()?);
         }
         Ok(self.summary())
     }

@@ -5,19 +5,26 @@
 pub struct LowPass {
     tau: f64,
     y: Option<f64>,
+    /// (dt, 1 - exp(-dt/tau)) of the last update: the period is usually fixed.
+    gain: (f64, f64),
 }
 
 impl LowPass {
     /// `tau` in s; 0 passes the input through.
     pub fn new(tau: f64) -> Self {
-        LowPass { tau, y: None }
+        LowPass { tau, y: None, gain: (f64::NAN, 0.0) }
     }
 
     pub fn update(&mut self, u: f64, dt: f64) -> f64 {
         let y = match self.y {
             None => u,
             Some(_) if self.tau <= 0.0 => u,
-            Some(y) => y + (u - y) * (1.0 - (-dt / self.tau).exp()),
+            Some(y) => {
+                if self.gain.0 != dt {
+                    self.gain = (dt, 1.0 - (-dt / self.tau).exp());
+                }
+                y + (u - y) * self.gain.1
+            }
         };
         self.y = Some(y);
         y

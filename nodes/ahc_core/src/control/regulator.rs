@@ -218,9 +218,10 @@ impl RegulatorParams {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub enum Mode {
     /// Holding the hook (no valid heave): feedback only.
+    #[default]
     Hold,
     /// Compensating heave.
     Ahc,
@@ -253,7 +254,7 @@ pub struct RegulatorInput {
 }
 
 /// One cycle's result.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct RegulatorOutput {
     /// Spool demand after linearisation, -1..1.
     pub demand: f64,

@@ -38,8 +38,9 @@ impl DriverParams {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub enum DriveFault {
+    #[default]
     None,
     Stale,
     NotFinite,
@@ -48,7 +49,7 @@ pub enum DriveFault {
 }
 
 /// What the driver sends, and why.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct DriveOutput {
     pub signal: ElectricalSignal,
     /// The demand actually applied, -1..1 (0 in any fault).

@@ -2,7 +2,7 @@
 //! harmonics with amplitudes sqrt(2 S(w_i) dw) and uniform random phases;
 //! each frequency is drawn inside its band so the record does not repeat.
 
-use super::{HeaveParams, HeaveSample, Ramp};
+use super::{Harmonics, HeaveParams, HeaveSample, Ramp};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::PI;
@@ -20,24 +20,12 @@ pub fn jonswap_spectrum(w: f64, hs: f64, tp: f64, gamma: f64) -> f64 {
     (1.0 - 0.287 * gamma.ln()) * pm * peak
 }
 
-/// The synthesised sea. Consecutive samples at a fixed spacing rotate each
-/// harmonic's phasor instead of calling sin/cos for every harmonic.
+/// The synthesised sea, ramped in from rest.
 #[derive(Debug, Clone)]
 pub struct IrregularSea {
-    amplitude: Vec<f64>,
-    omega: Vec<f64>,
-    phase: Vec<f64>,
+    harmonics: Harmonics,
     ramp: Ramp,
-    /// Phasors (cos, sin) of every harmonic at `last_t`, and their rotation over `step`.
-    phasors: Vec<(f64, f64)>,
-    rotation: Vec<(f64, f64)>,
-    last_t: f64,
-    step: f64,
-    steps_since_exact: u32,
 }
-
-/// Recompute the phasors exactly this often, bounding round-off drift.
-const RESYNC_STEPS: u32 = 4096;
 
 impl IrregularSea {
     pub fn new(p: &HeaveParams) -> Self {
@@ -47,60 +35,22 @@ impl IrregularSea {
         let (w_lo, w_hi) = (0.4 * wp, 4.0 * wp);
         let dw = (w_hi - w_lo) / n as f64;
         let mut rng = ChaCha8Rng::seed_from_u64(p.seed as u64);
-        let mut amplitude = Vec::with_capacity(n);
-        let mut omega = Vec::with_capacity(n);
-        let mut phase = Vec::with_capacity(n);
-        for i in 0..n {
-            let w = w_lo + dw * (i as f64 + rng.gen::<f64>());
-            amplitude.push((2.0 * jonswap_spectrum(w, p.hs, p.tp, p.gamma) * dw).sqrt());
-            omega.push(w);
-            phase.push(2.0 * PI * rng.gen::<f64>());
-        }
-        IrregularSea {
-            amplitude,
-            omega,
-            phase,
-            ramp: Ramp { duration: p.ramp_periods * p.tp },
-            phasors: vec![(1.0, 0.0); n],
-            rotation: vec![(1.0, 0.0); n],
-            last_t: f64::NAN,
-            step: f64::NAN,
-            steps_since_exact: 0,
-        }
+        let components: Vec<(f64, f64, f64)> = (0..n)
+            .map(|i| {
+                let w = w_lo + dw * (i as f64 + rng.gen::<f64>());
+                ((2.0 * jonswap_spectrum(w, p.hs, p.tp, p.gamma) * dw).sqrt(), w, 2.0 * PI * rng.gen::<f64>())
+            })
+            .collect();
+        IrregularSea { harmonics: Harmonics::new(components), ramp: Ramp { duration: p.ramp_periods * p.tp } }
     }
 
     /// Variance of the synthesised record, m^2 (m0 of the discrete spectrum).
     pub fn variance(&self) -> f64 {
-        self.amplitude.iter().map(|a| 0.5 * a * a).sum()
+        self.harmonics.variance()
     }
 
     pub fn sample(&mut self, t: f64) -> HeaveSample {
-        let dt = t - self.last_t;
-        let sequential = (dt - self.step).abs() <= 1e-12 * dt.abs().max(1.0) && self.steps_since_exact < RESYNC_STEPS;
-        if sequential {
-            for (p, r) in self.phasors.iter_mut().zip(&self.rotation) {
-                *p = (p.0 * r.0 - p.1 * r.1, p.0 * r.1 + p.1 * r.0);
-            }
-            self.steps_since_exact += 1;
-        } else {
-            for i in 0..self.omega.len() {
-                let (s, c) = (self.omega[i] * t + self.phase[i]).sin_cos();
-                self.phasors[i] = (c, s);
-                if dt.is_finite() && dt > 0.0 {
-                    let (rs, rc) = (self.omega[i] * dt).sin_cos();
-                    self.rotation[i] = (rc, rs);
-                }
-            }
-            self.step = if dt.is_finite() && dt > 0.0 { dt } else { f64::NAN };
-            self.steps_since_exact = 0;
-        }
-        self.last_t = t;
-        let (mut z, mut rate, mut accel) = (0.0, 0.0, 0.0);
-        for ((a, w), (c, s)) in self.amplitude.iter().zip(&self.omega).zip(&self.phasors) {
-            z += a * s;
-            rate += a * w * c;
-            accel -= a * w * w * s;
-        }
+        let (z, rate, accel) = self.harmonics.sample(t);
         self.ramp.apply(t, z, rate, accel)
     }
 }
@@ -142,17 +92,5 @@ mod tests {
         assert!((var / s.variance() - 1.0).abs() < 0.1, "sample variance {var} vs {}", s.variance());
         let mut other = sea(4);
         assert_ne!(other.sample(20.0).z, sea(3).sample(20.0).z);
-    }
-
-    #[test]
-    fn sequential_sampling_matches_exact_sampling() {
-        let mut stepped = sea(5);
-        let dt = 1e-3;
-        let mut last = HeaveSample::default();
-        for k in 0..20_000 {
-            last = stepped.sample(k as f64 * dt);
-        }
-        let exact = sea(5).sample(19_999.0 * dt);
-        assert!((last.z - exact.z).abs() < 1e-10 && (last.accel - exact.accel).abs() < 1e-9, "{last:?} vs {exact:?}");
     }
 }

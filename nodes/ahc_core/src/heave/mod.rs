@@ -3,11 +3,13 @@
 //! (`vessel`) or only in the regulator with the sheave fixed, as on the rig
 //! (`rig`, section 8.3: "the heave motion amplitude set to zero" in the plant).
 
+mod harmonics;
 mod jonswap;
 mod ramp;
 mod segment;
 mod sine;
 
+pub use harmonics::Harmonics;
 pub use jonswap::{jonswap_spectrum, IrregularSea};
 pub use ramp::Ramp;
 pub use segment::HeaveSegment;

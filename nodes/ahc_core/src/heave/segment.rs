@@ -48,7 +48,7 @@ mod tests {
 
     #[test]
     fn matches_the_ends_and_interpolates_a_sine() {
-        let w = RampedSine::new(1.0, 0.2, 0.0);
+        let mut w = RampedSine::new(1.0, 0.2, 0.0);
         let (t0, h) = (3.0, 1e-3);
         let seg = HeaveSegment::new(t0, h, w.sample(t0), w.sample(t0 + h));
         for frac in [0.0, 0.3, 0.436, 1.0] {

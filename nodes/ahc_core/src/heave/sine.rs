@@ -1,25 +1,26 @@
 //! The thesis' heave: a sine of amplitude z_w and frequency f (eq 6.1/6.2),
 //! ramped in over one period (Appendix A "Heave Motion").
 
-use super::{HeaveSample, Ramp};
+use super::{Harmonics, HeaveSample, Ramp};
 use std::f64::consts::PI;
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct RampedSine {
-    amplitude: f64,
-    omega: f64,
+    wave: Harmonics,
     ramp: Ramp,
 }
 
 impl RampedSine {
     pub fn new(amplitude: f64, frequency_hz: f64, ramp_periods: f64) -> Self {
-        RampedSine { amplitude, omega: 2.0 * PI * frequency_hz, ramp: Ramp { duration: ramp_periods / frequency_hz } }
+        RampedSine {
+            wave: Harmonics::new([(amplitude, 2.0 * PI * frequency_hz, 0.0)]),
+            ramp: Ramp { duration: ramp_periods / frequency_hz },
+        }
     }
 
-    pub fn sample(&self, t: f64) -> HeaveSample {
-        let (s, c) = (self.omega * t).sin_cos();
-        let a = self.amplitude;
-        self.ramp.apply(t, a * s, a * self.omega * c, -a * self.omega * self.omega * s)
+    pub fn sample(&mut self, t: f64) -> HeaveSample {
+        let (z, rate, accel) = self.wave.sample(t);
+        self.ramp.apply(t, z, rate, accel)
     }
 }
 
@@ -29,7 +30,7 @@ mod tests {
 
     #[test]
     fn is_the_appendix_wave_after_the_ramp() {
-        let w = RampedSine::new(1.0, 0.1, 1.0);
+        let mut w = RampedSine::new(1.0, 0.1, 1.0);
         let s = w.sample(12.5);
         assert!((s.z - (2.0 * PI * 0.1 * 12.5).sin()).abs() < 1e-12);
         assert!((s.rate - 2.0 * PI * 0.1 * (2.0 * PI * 0.1 * 12.5).cos()).abs() < 1e-12);
@@ -38,7 +39,7 @@ mod tests {
 
     #[test]
     fn rate_and_acceleration_are_derivatives_during_the_ramp() {
-        let w = RampedSine::new(1.0, 0.1, 1.0);
+        let mut w = RampedSine::new(1.0, 0.1, 1.0);
         let h = 1e-5;
         for t in [1.3, 4.9, 9.7] {
             let rate = (w.sample(t + h).z - w.sample(t - h).z) / (2.0 * h);

@@ -7,6 +7,7 @@ pub mod fluid;
 pub mod gearbox;
 pub mod hose;
 pub mod hpu;
+pub mod iteration;
 pub mod motor;
 pub mod orifice;
 pub mod payload;
@@ -20,9 +21,9 @@ use crate::config::Config;
 use crate::error::StepError;
 use crate::heave::{Application, Heave, HeaveSample, HeaveSegment};
 use crate::params::ParamError;
-use crate::solver::{Rosenbrock, StepStats, Tolerance};
+use crate::solver::{Rosenbrock, StepStats, Tolerance, STAGE_OFFSET};
 use sensors::{Measurements, Sensors};
-use valve::ElectricalSignal;
+use valve::{ElectricalSignal, KnownTransitions, SpoolSegment, SpoolState};
 use winch::{idx, State, Winch, WinchOutputs, N};
 
 /// Simulator ground truth, apart from what a rig could measure.
@@ -51,11 +52,18 @@ pub struct Plant {
     winch: Winch,
     sensors: Sensors,
     state: State,
+    spool: SpoolState,
+    spool_reference: f64,
+    /// The spool's transitions over the solver's stage offset and the whole
+    /// interval, for the interval length they were computed for.
+    spool_transitions: (f64, KnownTransitions),
     t: f64,
     solver: Rosenbrock<N>,
     /// The vessel's heave (vessel application only) and its last sample.
     vessel: Option<(Heave, HeaveSample)>,
     rest_z: f64,
+    /// The model's outputs at the current state, kept up to date.
+    outputs: WinchOutputs,
 }
 
 impl Plant {
@@ -74,7 +82,7 @@ impl Plant {
             gravity: cfg.gravity,
             supply_pressure: cfg.hpu.supply_pressure,
             tank_pressure: cfg.hpu.tank_pressure,
-            spool_reference: 0.0,
+            spool: SpoolSegment::at_rest(0.0),
             brake: false,
             heave: None,
         };
@@ -88,7 +96,21 @@ impl Plant {
         };
         let state = winch.rest_state();
         let solver = Rosenbrock::new(cfg.solver.tolerance(winch.travel_per_rad()), cfg.solver.max_step);
-        Ok(Plant { rest_z: state[idx::Z], sensors: Sensors::new(&cfg.sensors)?, winch, state, t: 0.0, solver, vessel })
+        let mut plant = Plant {
+            rest_z: state[idx::Z],
+            sensors: Sensors::new(&cfg.sensors)?,
+            winch,
+            state,
+            spool: SpoolState::default(),
+            spool_reference: 0.0,
+            spool_transitions: (f64::NAN, [(f64::NAN, [0.0; 4]); 2]),
+            t: 0.0,
+            solver,
+            vessel,
+            outputs: WinchOutputs::default(),
+        };
+        plant.refresh();
+        Ok(plant)
     }
 
     pub fn time(&self) -> f64 {
@@ -107,11 +129,21 @@ impl Plant {
     /// Replaces the state (tests and verification start from chosen states).
     pub fn set_state(&mut self, x: State) {
         self.state = x;
+        self.refresh();
+    }
+
+    /// Evaluates the model at the current state once, for the outputs and for
+    /// the solver's next step (whose first stage needs the same linearisation:
+    /// with the spool and heave entering as functions of time, a new valve
+    /// signal does not change f, df/dx or df/dt at the start of the interval).
+    fn refresh(&mut self) {
+        let (winch, t, x) = (&self.winch, self.t, self.state);
+        self.outputs = self.solver.prime_with(t, x, |lin| winch.linearize_with_outputs(t, &x, lin));
     }
 
     /// Holds the valve's electrical input until the next write.
     pub fn write(&mut self, signal: &ElectricalSignal) {
-        self.winch.spool_reference = self.winch.valve.reference(signal);
+        self.spool_reference = self.winch.valve.reference(signal);
     }
 
     /// Engages or releases the brake on the drum (the rig's brake circuit).
@@ -119,6 +151,7 @@ impl Plant {
         self.winch.brake = engaged;
         if engaged {
             self.state[idx::SPEED] = 0.0;
+            self.refresh();
         }
     }
 
@@ -129,18 +162,26 @@ impl Plant {
             self.winch.heave = Some(HeaveSegment::new(self.t, dt, *start, end));
             *start = end;
         }
+        if self.spool_transitions.0 != dt {
+            self.spool_transitions = (dt, self.winch.valve.spool.transitions([STAGE_OFFSET * dt, dt]));
+        }
+        let spool =
+            self.winch.valve.spool.segment(self.spool, self.spool_reference, self.t, dt, &self.spool_transitions.1);
+        self.winch.spool = spool;
         self.solver.advance(&self.winch, self.t, &mut self.state, dt)?;
         self.t += dt;
+        self.spool = spool.at(self.t);
         if self.state.iter().any(|v| !v.is_finite()) {
             return Err(StepError::NonFinite { t: self.t, state: "plant state" });
         }
+        self.refresh();
         Ok(())
     }
 
     /// What the rig's sensors read now.
     pub fn read(&self) -> Measurements {
         let x = &self.state;
-        let out = self.winch.outputs(self.t, x);
+        let out = &self.outputs;
         self.sensors.measure(
             self.winch.supply_pressure,
             self.winch.tank_pressure,
@@ -148,7 +189,7 @@ impl Plant {
             out.p_motor_b,
             x[idx::ANGLE],
             x[idx::SPEED],
-            x[idx::SPOOL],
+            self.spool.x,
         )
     }
 
@@ -158,12 +199,12 @@ impl Plant {
             payload_z: x[idx::Z],
             payload_velocity: x[idx::VELOCITY],
             displacement: x[idx::Z] - self.rest_z,
-            spool: x[idx::SPOOL],
+            spool: self.spool.x,
             motor_angle: x[idx::ANGLE],
             motor_speed: x[idx::SPEED],
             p_line_a: x[idx::P_A],
             p_line_b: x[idx::P_B],
-            outputs: self.winch.outputs(self.t, x),
+            outputs: self.outputs,
         }
     }
 
@@ -174,5 +215,6 @@ impl Plant {
     /// Solver tolerance and largest step (for accuracy studies).
     pub fn set_solver(&mut self, tolerance: Tolerance<N>, max_step: f64) {
         self.solver = Rosenbrock::new(tolerance, max_step);
+        self.refresh();
     }
 }

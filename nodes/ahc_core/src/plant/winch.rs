@@ -3,8 +3,10 @@
 //! chain, elastic wire section 2 and payload. It implements [`System`] with
 //! an analytic Jacobian (checked against finite differences in the tests).
 //!
-//! State (SI): spool position and velocity, line pressures A and B at the
-//! valve, motor angle and speed, payload height and velocity.
+//! State (SI): line pressures A and B at the valve, motor angle and speed,
+//! payload height and velocity. The spool is driven by its reference alone,
+//! so over each interval it enters as a known function of time
+//! ([`SpoolSegment`]), as the vessel heave does ([`HeaveSegment`]).
 //!
 //! The chain's equation of motion, referred to the motor shaft, follows from
 //! the Appendix gear blocks (output torque = i u_0 x input torque, eq 6.10,
@@ -15,27 +17,32 @@
 //! with J_ds = J_drum + J_sheave (r_d / r_sh)^2 (eq 6.4/6.5).
 
 use super::{
-    drum::Drum, gearbox::Gearbox, hose::Hose, motor::Motor, payload::Payload, sheave::Sheave, valve::Valve, wire::Wire,
+    drum::Drum,
+    gearbox::Gearbox,
+    hose::Hose,
+    motor::Motor,
+    payload::Payload,
+    sheave::Sheave,
+    valve::{SpoolSegment, Valve},
+    wire::Wire,
 };
 use crate::heave::HeaveSegment;
 use crate::solver::{Linearization, System};
 use nalgebra::{SMatrix, SVector};
 
 /// Number of states.
-pub const N: usize = 8;
+pub const N: usize = 6;
 pub type State = SVector<f64, N>;
 pub type Jacobian = SMatrix<f64, N, N>;
 
 /// Indices into the state vector.
 pub mod idx {
-    pub const SPOOL: usize = 0;
-    pub const SPOOL_RATE: usize = 1;
-    pub const P_A: usize = 2;
-    pub const P_B: usize = 3;
-    pub const ANGLE: usize = 4;
-    pub const SPEED: usize = 5;
-    pub const Z: usize = 6;
-    pub const VELOCITY: usize = 7;
+    pub const P_A: usize = 0;
+    pub const P_B: usize = 1;
+    pub const ANGLE: usize = 2;
+    pub const SPEED: usize = 3;
+    pub const Z: usize = 4;
+    pub const VELOCITY: usize = 5;
 }
 use idx::*;
 
@@ -62,6 +69,8 @@ pub struct WinchOutputs {
     pub supply_flow: f64,
     /// Heave applied to the sheave, m (zero on the rig).
     pub heave: f64,
+    /// Spool position, -1..1.
+    pub spool: f64,
 }
 
 /// The plant model with its inputs for the current interval.
@@ -78,20 +87,12 @@ pub struct Winch {
     pub gravity: f64,
     pub supply_pressure: f64,
     pub tank_pressure: f64,
-    /// Spool reference, -1..1, held over the interval.
-    pub spool_reference: f64,
+    /// The spool's motion over the current interval.
+    pub spool: SpoolSegment,
     /// Brake engaged: the chain is held still.
     pub brake: bool,
     /// Vessel heave acting on the sheave over the interval (`None` on the rig).
     pub heave: Option<HeaveSegment>,
-}
-
-struct Evaluation {
-    f: State,
-    jac: Jacobian,
-    /// df/dt at fixed state: the vessel heave moving the sheave.
-    dfdt: Option<State>,
-    out: WinchOutputs,
 }
 
 impl Winch {
@@ -116,28 +117,28 @@ impl Winch {
         x
     }
 
-    pub fn outputs(&self, t: f64, x: &State) -> WinchOutputs {
-        self.evaluate(t, x).out
+    /// Writes the linearisation (for the solver) into `out` and returns the
+    /// outputs at the same point.
+    pub fn linearize_with_outputs(&self, t: f64, x: &State, out: &mut Linearization<N>) -> WinchOutputs {
+        self.evaluate::<true>(t, x, out)
     }
 
-    fn evaluate(&self, t: f64, x: &State) -> Evaluation {
+    /// Writes f, and with `JAC` also df/dx and df/dt, into `lin`; returns the
+    /// reported quantities. Without `JAC` the partials are plain arithmetic
+    /// that the optimiser drops.
+    fn evaluate<const JAC: bool>(&self, t: f64, x: &State, lin: &mut Linearization<N>) -> WinchOutputs {
         let (m, hose) = (&self.motor, &self.hose);
-        let (xs, vs, pa, pb, th, w, z, v) =
-            (x[SPOOL], x[SPOOL_RATE], x[P_A], x[P_B], x[ANGLE], x[SPEED], x[Z], x[VELOCITY]);
+        let (pa, pb, th, w, z, v) = (x[P_A], x[P_B], x[ANGLE], x[SPEED], x[Z], x[VELOCITY]);
         let (ps, pt) = (self.supply_pressure, self.tank_pressure);
         let mut f = State::zeros();
-        let mut j = Jacobian::zeros();
-
-        // Spool.
-        let sr = self.valve.spool.rates(xs, vs, self.spool_reference);
-        f[SPOOL] = sr.dx;
-        j[(SPOOL, SPOOL_RATE)] = 1.0;
-        f[SPOOL_RATE] = sr.dv;
-        j[(SPOOL_RATE, SPOOL)] = sr.ddv_dx;
-        j[(SPOOL_RATE, SPOOL_RATE)] = sr.ddv_dv;
+        let j = &mut lin.jacobian;
+        if JAC {
+            j.fill(0.0);
+        }
+        let spool = self.spool.at(t);
 
         // Valve into the lines; motor flows out of them (leakage at line pressure).
-        let vf = self.valve.flows(xs, ps, pt, pa, pb);
+        let vf = self.valve.flows(spool.x, ps, pt, pa, pb);
         let (fac, dfac_a, dfac_b) = m.cavitation_factor(pa, pb);
         let (ef, def) = m.flow_factor(w);
         let d = m.displacement_per_rad;
@@ -162,12 +163,10 @@ impl Winch {
         // Pressure build-up in each line, eq 4.67.
         let k = hose.stiffness;
         f[P_A] = k * (vf.q_a - q_ma);
-        j[(P_A, SPOOL)] = k * vf.dqa_dx;
         j[(P_A, P_A)] = k * (vf.dqa_dpa - dma_a);
         j[(P_A, P_B)] = -k * dma_b;
         j[(P_A, SPEED)] = -k * dma_w;
         f[P_B] = k * (vf.q_b + q_mb);
-        j[(P_B, SPOOL)] = k * vf.dqb_dx;
         j[(P_B, P_B)] = k * (vf.dqb_dpb + dmb_b);
         j[(P_B, P_A)] = k * dmb_a;
         j[(P_B, SPEED)] = k * dmb_w;
@@ -229,37 +228,48 @@ impl Winch {
         j[(VELOCITY, VELOCITY)] = pl.d_force * df_v + pl.d_velocity;
         df_dforce[VELOCITY] = pl.d_force;
 
-        // df/dt = df/dF_2 (k z_h' + c z_h'') while the sheave moves with the vessel.
-        let dfdt = self.heave.map(|_| df_dforce * (wf.d_elongation * heave.rate + wf.d_rate * heave.accel));
-        Evaluation {
-            f,
-            jac: j,
-            dfdt,
-            out: WinchOutputs {
-                p_motor_a: p_ma,
-                p_motor_b: p_mb,
-                motor_flow: q_ma,
-                motor_torque: tm,
-                friction_torque: tf,
-                wire_force: wf.force,
-                drum_torque,
-                valve_flow_a: vf.q_a,
-                valve_flow_b: vf.q_b,
-                supply_flow: vf.q_supply,
-                heave: heave.z,
-            },
+        // df/dt at fixed state: the spool moving the valve flows, and
+        // df/dF_2 (k z_h' + c z_h'') while the sheave moves with the vessel.
+        lin.dfdt = if JAC {
+            let mut ft = State::zeros();
+            ft[P_A] = k * vf.dqa_dx * spool.v;
+            ft[P_B] = k * vf.dqb_dx * spool.v;
+            if self.heave.is_some() {
+                ft += df_dforce * (wf.d_elongation * heave.rate + wf.d_rate * heave.accel);
+            }
+            Some(ft)
+        } else {
+            None
+        };
+        lin.f = f;
+        WinchOutputs {
+            p_motor_a: p_ma,
+            p_motor_b: p_mb,
+            motor_flow: q_ma,
+            motor_torque: tm,
+            friction_torque: tf,
+            wire_force: wf.force,
+            drum_torque,
+            valve_flow_a: vf.q_a,
+            valve_flow_b: vf.q_b,
+            supply_flow: vf.q_supply,
+            heave: heave.z,
+            spool: spool.x,
         }
     }
 }
 
 impl System<N> for Winch {
+    type Factor = super::iteration::WinchFactor;
+
     fn rhs(&self, t: f64, x: &State) -> State {
-        self.evaluate(t, x).f
+        let mut scratch = Linearization::default();
+        self.evaluate::<false>(t, x, &mut scratch);
+        scratch.f
     }
 
-    fn linearize(&self, t: f64, x: &State) -> Linearization<N> {
-        let e = self.evaluate(t, x);
-        Linearization { f: e.f, jacobian: e.jac, dfdt: e.dfdt }
+    fn linearize(&self, t: f64, x: &State, out: &mut Linearization<N>) {
+        self.linearize_with_outputs(t, x, out);
     }
 }
 
@@ -268,8 +278,9 @@ mod tests {
     use super::*;
     use crate::config::{Config, ParamFile};
     use crate::heave::{Application, HeaveSample};
-    use crate::plant::valve::ValveKind;
+    use crate::plant::valve::{SpoolState, ValveKind};
     use crate::plant::Plant;
+    use crate::solver::ShiftedSolve;
     use rand::{Rng, SeedableRng};
 
     fn winch(edit: impl FnOnce(&mut Config)) -> Winch {
@@ -288,9 +299,10 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         let rest = w.rest_state();
         for _ in 0..200 {
+            let mut w = w.clone();
+            w.spool = SpoolSegment::at_rest(rng.gen_range(-0.9..0.9));
+            let w = &w;
             let mut x = rest;
-            x[SPOOL] = rng.gen_range(-0.9..0.9);
-            x[SPOOL_RATE] = rng.gen_range(-20.0..20.0);
             x[P_A] = rng.gen_range(5e5..250e5);
             x[P_B] = rng.gen_range(5e5..250e5);
             x[ANGLE] = rng.gen_range(-50.0..50.0);
@@ -299,7 +311,9 @@ mod tests {
             x[Z] = rest[Z] + x[ANGLE] * w.travel_per_rad() + rng.gen_range(-2e-3..1e-3);
             x[VELOCITY] = x[SPEED] * w.travel_per_rad() + rng.gen_range(-0.01..0.01);
             let t = rng.gen_range(0.0..20.0);
-            let lin = w.linearize(t, &x);
+            let mut lin = Linearization::default();
+            w.linearize(t, &x, &mut lin);
+            check_structured_solve(&lin.jacobian, &mut rng);
             for col in 0..N {
                 let h = 1e-7 * (1.0 + x[col].abs());
                 let (mut up, mut down) = (x, x);
@@ -323,6 +337,32 @@ mod tests {
         }
     }
 
+    /// The structured solve agrees with the general inverse, and the
+    /// Jacobian has no entries outside the pattern it relies on.
+    fn check_structured_solve(jac: &Jacobian, rng: &mut impl Rng) {
+        let allowed = |r: usize, c: usize| match r {
+            P_A | P_B => matches!(c, P_A | P_B | SPEED),
+            ANGLE => c == SPEED,
+            Z => c == VELOCITY,
+            SPEED => true,
+            _ => matches!(c, ANGLE | SPEED | Z | VELOCITY),
+        };
+        for r in 0..N {
+            for c in 0..N {
+                assert!(allowed(r, c) || jac[(r, c)] == 0.0, "J[{r},{c}] = {} breaks the pattern", jac[(r, c)]);
+            }
+        }
+        for shift in [1.0 / (1e-3 * 0.4359), 1.0 / (1e-5 * 0.4359)] {
+            let b: [f64; N] = std::array::from_fn(|_| rng.gen_range(-1.0..1.0) * 10f64.powf(rng.gen_range(-3.0..6.0)));
+            let ours = <Winch as System<N>>::Factor::factor(jac, shift).unwrap().solve(&b);
+            let general = crate::solver::Inverse::factor(jac, shift).unwrap().solve(&b);
+            for i in 0..N {
+                let scale = ours[i].abs().max(general[i].abs()).max(1e-300);
+                assert!((ours[i] - general[i]).abs() <= 1e-8 * scale, "x[{i}] = {} vs {}", ours[i], general[i]);
+            }
+        }
+    }
+
     #[test]
     fn jacobian_matches_finite_differences() {
         check_jacobian(&winch(|_| ()), 1);
@@ -341,16 +381,21 @@ mod tests {
     }
 
     #[test]
-    fn time_derivative_matches_finite_differences_in_vessel_mode() {
+    fn time_derivative_matches_finite_differences() {
+        // The vessel heave and the spool both move during the interval.
         let mut w = winch(|c| c.heave.application = Application::Vessel);
         let a = HeaveSample { z: 0.3, rate: 0.5, accel: -0.2 };
         let b = HeaveSample { z: 0.3005, rate: 0.4998, accel: -0.21 };
         w.heave = Some(HeaveSegment::new(1.0, 1e-3, a, b));
+        let known = w.valve.spool.transitions([f64::NAN; 2]);
+        w.spool = w.valve.spool.segment(SpoolState { x: 0.3, v: 5.0 }, 0.5, 1.0, 1e-3, &known);
         let x = w.rest_state();
         let t = 1.0004;
         let h = 1e-7;
         let num = (w.rhs(t + h, &x) - w.rhs(t - h, &x)) / (2.0 * h);
-        let ana = w.linearize(t, &x).dfdt.unwrap();
+        let mut lin = Linearization::default();
+        w.linearize(t, &x, &mut lin);
+        let ana = lin.dfdt.unwrap();
         for row in 0..N {
             assert!(
                 (ana[row] - num[row]).abs() <= 1e-5 * num[row].abs() + 1e-6,
@@ -359,6 +404,16 @@ mod tests {
                 num[row]
             );
         }
+    }
+
+    #[test]
+    fn structured_solve_handles_the_brake() {
+        let mut w = winch(|_| ());
+        w.brake = true;
+        let mut lin = Linearization::default();
+        w.linearize(0.0, &w.rest_state(), &mut lin);
+        let jac = lin.jacobian;
+        check_structured_solve(&jac, &mut rand_chacha::ChaCha8Rng::seed_from_u64(5));
     }
 
     #[test]

@@ -9,11 +9,13 @@
 //! one step per control period and subdivides only where its error estimate
 //! asks for it.
 
+mod inverse;
 #[cfg(test)]
 pub(crate) mod rk4;
 mod rosenbrock;
 
-pub use rosenbrock::{Rosenbrock, StepStats, Tolerance};
+pub use inverse::Inverse;
+pub use rosenbrock::{Rosenbrock, StepStats, Tolerance, STAGE_OFFSET};
 
 use nalgebra::{SMatrix, SVector};
 
@@ -26,10 +28,27 @@ pub struct Linearization<const N: usize> {
     pub dfdt: Option<SVector<f64, N>>,
 }
 
+impl<const N: usize> Default for Linearization<N> {
+    fn default() -> Self {
+        Linearization { f: SVector::zeros(), jacobian: SMatrix::zeros(), dfdt: None }
+    }
+}
+
+/// Solves with the iteration matrix W = shift I - J of an implicit step.
+pub trait ShiftedSolve<const N: usize>: Sized {
+    /// Prepares W; `None` when it is singular.
+    fn factor(jacobian: &SMatrix<f64, N, N>, shift: f64) -> Option<Self>;
+    /// W^-1 b.
+    fn solve(&self, b: &[f64; N]) -> [f64; N];
+}
+
 /// An ODE system dx/dt = f(t, x) of fixed size N.
 ///
-/// `linearize` returns f with its derivatives because they share most of the work.
+/// `linearize` writes f with its derivatives (they share most of the work)
+/// into a buffer the solver keeps. `Factor` solves with the iteration
+/// matrix: [`Inverse`] in general, or a solver that knows the Jacobian's sparsity.
 pub trait System<const N: usize> {
+    type Factor: ShiftedSolve<N>;
     fn rhs(&self, t: f64, x: &SVector<f64, N>) -> SVector<f64, N>;
-    fn linearize(&self, t: f64, x: &SVector<f64, N>) -> Linearization<N>;
+    fn linearize(&self, t: f64, x: &SVector<f64, N>, out: &mut Linearization<N>);
 }

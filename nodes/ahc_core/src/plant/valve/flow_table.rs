@@ -32,7 +32,11 @@ impl FlowTable {
     }
 
     fn step(&self) -> f64 {
-        1.0 / (self.points.len() - 1) as f64
+        1.0 / self.segments() as f64
+    }
+
+    fn segments(&self) -> usize {
+        self.points.len() - 1
     }
 
     /// Flow fraction and its slope at spool position `s` (clamped to 0..1:
@@ -43,9 +47,9 @@ impl FlowTable {
             return (self.points[n], 0.0);
         }
         let s = s.max(0.0);
-        let x = s / self.step();
+        let x = s * self.segments() as f64;
         let k = (x as usize).min(n - 1);
-        let slope = (self.points[k + 1] - self.points[k]) / self.step();
+        let slope = (self.points[k + 1] - self.points[k]) * self.segments() as f64;
         (self.points[k] + (x - k as f64) * (self.points[k + 1] - self.points[k]), slope)
     }
 

@@ -12,7 +12,7 @@ pub use d3fp::{D3fp, D3fpParams};
 pub use flow_table::FlowTable;
 pub use pvg120::{Pvg120, Pvg120Params};
 pub use signal::{CurrentLoop, ElectricalSignal, SignalError};
-pub use spool::{SpoolDynamics, SpoolRates};
+pub use spool::{KnownTransitions, SpoolDynamics, SpoolSegment, SpoolState};
 
 use super::fluid::FluidParams;
 use super::orifice::{vapour_limited, Orifice};
@@ -188,6 +188,10 @@ impl Valve {
             Some(_) if dp <= 0.0 => (0.0, 0.0),
             _ => (dp, 1.0),
         };
+        // The edges on the closed side pass leakage only.
+        if area == 0.0 && d_area == 0.0 {
+            return EdgeFlow { q: leakage * dp, dq_ddp: leakage, dq_dx: 0.0 };
+        }
         let f = self.orifice.flow(area, dp_orifice);
         EdgeFlow { q: f.q + leakage * dp, dq_ddp: f.dq_ddp * d_dp + leakage, dq_dx: f.dq_darea * d_area }
     }

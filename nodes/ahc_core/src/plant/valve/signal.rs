@@ -19,13 +19,14 @@ pub enum CurrentLoop {
     Current4To20,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub enum ElectricalSignal {
     /// D3FP command in volts or milliamps, as `input` says.
     D3fp { value: f64, input: CurrentLoop },
     /// PVES control voltage `us` with supply `udc`, both V.
     Pves { us: f64, udc: f64 },
     /// Enable line off: the valve's spool returns to its power-down position.
+    #[default]
     Disabled,
 }
 
