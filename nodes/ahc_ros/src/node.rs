@@ -1,0 +1,1030 @@
+//! The node: DDS participant, ROS graph entry, background tasks, typed
+//! publishers and subscriptions.
+//!
+//! ros2-client's own `Spinner` is not run: it subscribes `/clock` with the
+//! wrong type (`builtin_interfaces/msg/Time`), which puts a second type on
+//! `/clock` in every node's graph, and its parameter services cannot describe,
+//! range-check, refuse read-only sets or validate the whole map. This node
+//! runs its own tasks on tokio instead:
+//! - the six `rcl_interfaces` parameter services (`~/get_parameters`, ...),
+//! - the `/clock` subscription (`rosgraph_msgs/msg/Clock`), created when
+//!   `use_sim_time` first becomes true,
+//! - DDS match events (subscriber/publisher counts, QoS incompatibility warnings).
+//!
+//! The node appears in the ROS graph through ros2-client's Context
+//! (`ros_discovery_info`), which needs no spinner.
+
+use crate::args::RosArgs;
+use crate::env::{DdsEnv, DiscoveryRange};
+use crate::log::{install_external_lib_logger, Logger};
+use crate::msg::{message_type_name, ClockMsg, Message};
+use crate::names::NameResolver;
+use crate::params::{self, ParamSpec, ParamTable, Range, Validator};
+use crate::time::{from_ros_time, to_ros2, Clock, Time, TimeExt};
+use crate::{qos, Error};
+use ahc_core::params::{ParamMap, ParamValue};
+use futures::{pin_mut, FutureExt, StreamExt};
+use ros2_client::dds::rustdds::{self, DomainParticipantBuilder, DomainParticipantStatusEvent, StatusEvented, GUID};
+use ros2_client::parameters::raw;
+use ros2_client::qos::{History, QosProfile};
+use ros2_client::rcl_interfaces as rcl;
+use ros2_client::{Context, Name, NodeName, NodeOptions, ServiceMapping, ServiceTypeName};
+use serde::{de::DeserializeOwned, Serialize};
+use std::collections::{HashMap, HashSet, VecDeque};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard};
+use std::time::{Duration, Instant};
+use tokio::sync::{watch, Notify};
+
+fn ros_err(what: impl std::fmt::Display, e: impl std::fmt::Display) -> Error {
+    Error::Ros(format!("{what}: {e}"))
+}
+
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+type SpecEdit = Box<dyn FnOnce(&mut ParamSpec) + Send>;
+
+/// How to build a [`Node`]; see [`Node::builder`].
+pub struct NodeBuilder {
+    ros: RosArgs,
+    name: String,
+    default_namespace: String,
+    specs: Vec<ParamSpec>,
+    edits: Vec<(String, SpecEdit)>,
+    validator: Option<Arc<Validator>>,
+    strict_files: bool,
+    env: Option<DdsEnv>,
+}
+
+impl NodeBuilder {
+    /// Declares one parameter.
+    pub fn declare(mut self, spec: ParamSpec) -> Self {
+        self.specs.push(spec);
+        self
+    }
+
+    /// Declares several parameters.
+    pub fn declare_all(mut self, specs: impl IntoIterator<Item = ParamSpec>) -> Self {
+        self.specs.extend(specs);
+        self
+    }
+
+    /// Declares every entry of a map with its value as default
+    /// (e.g. `Configuration::declared()`).
+    pub fn declare_map(self, map: &ParamMap) -> Self {
+        self.declare_all(ParamSpec::from_map(map))
+    }
+
+    fn edit(mut self, name: &str, f: impl FnOnce(&mut ParamSpec) + Send + 'static) -> Self {
+        self.edits.push((name.to_string(), Box::new(f)));
+        self
+    }
+
+    /// Sets the description of a declared parameter.
+    pub fn describe(self, name: &str, text: &str) -> Self {
+        let text = text.to_string();
+        self.edit(name, move |s| s.description = text)
+    }
+
+    /// Sets the numeric range of a declared parameter.
+    pub fn range(self, name: &str, range: Range) -> Self {
+        self.edit(name, move |s| s.range = Some(range))
+    }
+
+    /// Makes a declared parameter read-only after start-up.
+    pub fn read_only(self, name: &str) -> Self {
+        self.edit(name, |s| s.read_only = true)
+    }
+
+    /// The check of every candidate parameter map (start-up and each set
+    /// request). It gets the node's declared parameters (not the built-in
+    /// `use_sim_time`); an `Err` refuses the change with that reason. It runs
+    /// with the parameter table locked: it must not call back into the node's
+    /// parameter API.
+    pub fn validator(mut self, f: impl Fn(&ParamMap) -> Result<(), String> + Send + Sync + 'static) -> Self {
+        self.validator = Some(Arc::new(f));
+        self
+    }
+
+    /// Treat names in parameter files that the node does not declare as
+    /// errors instead of ignoring them with a warning.
+    pub fn strict_param_files(mut self, on: bool) -> Self {
+        self.strict_files = on;
+        self
+    }
+
+    /// Uses these DDS settings instead of reading the environment.
+    pub fn dds_env(mut self, env: DdsEnv) -> Self {
+        self.env = Some(env);
+        self
+    }
+
+    /// Creates the node and starts its tasks: on the current tokio runtime
+    /// if there is one, else on a one-thread runtime the node owns.
+    pub fn build(self) -> Result<Node, Error> {
+        let started = Instant::now();
+        let ros = self.ros;
+        let node_name = ros.node_name(&self.name).to_string();
+        let namespace = ros.namespace(&self.name, &self.default_namespace).to_string();
+        let names = NameResolver::new(&node_name, &namespace, &ros.remaps)?;
+        let fqn = names.fully_qualified_name();
+
+        // Parameters first: a bad file or override fails before any DDS traffic.
+        let mut specs = self.specs;
+        for (name, edit) in self.edits {
+            let spec = specs
+                .iter_mut()
+                .find(|s| s.name == name)
+                .ok_or_else(|| Error::Declaration(format!("`{name}` is not declared")))?;
+            edit(spec);
+        }
+        let mut table = ParamTable::new(specs).map_err(Error::Declaration)?;
+        let warnings =
+            table.apply_overrides(&ros, &node_name, &fqn, |p| std::fs::read_to_string(p), self.strict_files)?;
+        if let Some(v) = &self.validator {
+            v(&table.node_view(table.values())).map_err(Error::Rejected)?;
+        }
+
+        let env = match self.env {
+            Some(e) => e,
+            None => DdsEnv::from_env()?,
+        };
+        let logger = Logger::new(
+            &names.logger_name(),
+            ros.log_level,
+            ros.logger_levels.clone(),
+            ros.rosout_logs,
+            ros.stdout_logs,
+        );
+        if ros.external_lib_logs {
+            install_external_lib_logger(logger.level());
+        }
+
+        let (runtime, handle) = match tokio::runtime::Handle::try_current() {
+            Ok(h) => (None, h),
+            Err(_) => {
+                let rt = tokio::runtime::Builder::new_multi_thread()
+                    .worker_threads(1)
+                    .thread_name("ahc_ros")
+                    .enable_all()
+                    .build()
+                    .map_err(|e| ros_err("tokio runtime", e))?;
+                let h = rt.handle().clone();
+                (Some(rt), h)
+            }
+        };
+
+        let mut dpb = DomainParticipantBuilder::new(env.domain_id);
+        if env.range == DiscoveryRange::Localhost {
+            dpb = dpb.with_only_networks([std::net::Ipv4Addr::LOCALHOST]);
+        }
+        let participant = dpb.build().map_err(|e| ros_err(format!("DDS participant (domain {})", env.domain_id), e))?;
+        let context = Context::from_domain_participant(participant).map_err(|e| ros_err("ROS context", e))?;
+        let mut ros_node = context
+            .new_node(
+                NodeName::new(&namespace, &node_name).map_err(|e| ros_err(&fqn, e))?,
+                NodeOptions::new().enable_rosout(false).start_parameter_services(false),
+            )
+            .map_err(|e| ros_err(format!("node {fqn}"), e))?;
+
+        if ros.rosout_logs {
+            let p = ros_node
+                .create_publisher(&context.get_rosout_topic(), Some(qos::rosout()))
+                .map_err(|e| ros_err("/rosout publisher", e))?;
+            logger.set_rosout(p);
+        }
+        for w in &warnings {
+            logger.warn(w);
+        }
+        for peer in &env.unsupported_static_peers {
+            logger.warn(format_args!(
+                "ROS_STATIC_PEERS: `{peer}` ignored: RustDDS discovers only by multicast and on this host"
+            ));
+        }
+
+        let clock = Clock::new();
+        clock.set_use_sim_time(table.use_sim_time());
+
+        let events = ros_node
+            .create_publisher::<raw::ParameterEvent>(
+                &context.get_parameter_events_topic(),
+                Some(qos::parameter_events()),
+            )
+            .map_err(|e| ros_err("/parameter_events publisher", e))?;
+        let initial_view = table.node_view(table.values());
+        let initial_values = table.values().clone();
+        let params = Arc::new(ParamShared {
+            table: Mutex::new(table),
+            validator: self.validator,
+            updates: watch::Sender::new(initial_view),
+            events,
+            clock: clock.clone(),
+            fqn: fqn.clone(),
+            logger: logger.clone(),
+        });
+
+        let servers = ParamServers::create(&mut ros_node, &fqn)?;
+        let clock_topic = names.resolve_topic("/clock")?;
+        let graph = Arc::new(Graph::new());
+        let ros_node = Arc::new(Mutex::new(ros_node));
+
+        let tasks = vec![
+            handle.spawn(watch_graph(context.domain_participant(), Arc::clone(&graph), logger.clone())).abort_handle(),
+            handle.spawn(serve_parameters(servers, Arc::clone(&params))).abort_handle(),
+            handle
+                .spawn(follow_clock(Arc::clone(&ros_node), clock_topic, clock.clone(), logger.clone()))
+                .abort_handle(),
+        ];
+
+        params.publish_event(initial_values.iter().map(|(k, v)| (k.clone(), v.clone())).collect(), Vec::new());
+        logger.debug(format_args!(
+            "node {fqn} up in {:.0} ms: domain {}, discovery {:?}, {} parameters",
+            started.elapsed().as_secs_f64() * 1e3,
+            env.domain_id,
+            env.range,
+            initial_values.len()
+        ));
+
+        Ok(Node { tasks, ros: ros_node, context, names, logger, clock, params, graph, env, handle, runtime })
+    }
+}
+
+/// A ROS 2 node. Dropping it stops its tasks and leaves the graph.
+pub struct Node {
+    tasks: Vec<tokio::task::AbortHandle>,
+    ros: Arc<Mutex<ros2_client::Node>>,
+    context: Context,
+    names: NameResolver,
+    logger: Logger,
+    clock: Clock,
+    params: Arc<ParamShared>,
+    graph: Arc<Graph>,
+    env: DdsEnv,
+    handle: tokio::runtime::Handle,
+    runtime: Option<tokio::runtime::Runtime>,
+}
+
+impl Node {
+    /// A node called `name` in `default_namespace` (both subject to
+    /// `__node` / `__ns` remapping), configured by `ros`.
+    pub fn builder(name: &str, default_namespace: &str, ros: &RosArgs) -> NodeBuilder {
+        NodeBuilder {
+            ros: ros.clone(),
+            name: name.into(),
+            default_namespace: default_namespace.into(),
+            specs: Vec::new(),
+            edits: Vec::new(),
+            validator: None,
+            strict_files: false,
+            env: None,
+        }
+    }
+
+    /// Final node name (`demo`).
+    pub fn name(&self) -> &str {
+        self.names.node_name()
+    }
+
+    /// Final namespace (`/x`).
+    pub fn namespace(&self) -> &str {
+        self.names.namespace()
+    }
+
+    /// `/x/demo`.
+    pub fn fully_qualified_name(&self) -> String {
+        self.names.fully_qualified_name()
+    }
+
+    pub fn names(&self) -> &NameResolver {
+        &self.names
+    }
+
+    pub fn logger(&self) -> &Logger {
+        &self.logger
+    }
+
+    pub fn clock(&self) -> &Clock {
+        &self.clock
+    }
+
+    /// ROS time now (wall, or simulated while `use_sim_time` is true).
+    pub fn now(&self) -> Time {
+        self.clock.now()
+    }
+
+    /// A message header stamped with the node's ROS time now.
+    pub fn header(&self, frame_id: &str) -> crate::msg::Header {
+        crate::msg::Header::new(self.clock.now(), frame_id)
+    }
+
+    pub fn domain_id(&self) -> u16 {
+        self.env.domain_id
+    }
+
+    pub fn discovery_range(&self) -> DiscoveryRange {
+        self.env.range
+    }
+
+    /// The runtime the node's tasks run on (for `block_on` in sync code).
+    pub fn runtime_handle(&self) -> &tokio::runtime::Handle {
+        &self.handle
+    }
+
+    /// The node's declared parameters now (without the built-in `use_sim_time`).
+    pub fn params(&self) -> ParamMap {
+        self.params.updates.borrow().clone()
+    }
+
+    /// One parameter now (`use_sim_time` included).
+    pub fn param(&self, name: &str) -> Option<ParamValue> {
+        lock(&self.params.table).values().get(name).cloned()
+    }
+
+    /// A receiver that changes whenever an accepted set request changes the
+    /// node's parameters; it holds the whole map.
+    pub fn param_updates(&self) -> watch::Receiver<ParamMap> {
+        self.params.updates.subscribe()
+    }
+
+    /// Sets parameters from inside the program, with the same rules as a
+    /// set request: all or nothing.
+    pub fn set_params(&self, changes: &ParamMap) -> Result<(), String> {
+        let changes: Vec<_> = changes.iter().map(|(k, v)| (k.clone(), params::to_ros_value(v))).collect();
+        self.params.set(&changes)
+    }
+
+    /// A publisher of `M` on `topic` (resolved and remapped).
+    pub fn publisher<M: Message>(&self, topic: &str, qos: QosProfile) -> Result<Publisher<M>, Error> {
+        self.publisher_as(topic, M::TYPE_NAME, qos)
+    }
+
+    /// A publisher of any serde type, with its ROS type name (`pkg/msg/Type`).
+    pub fn publisher_as<M: Serialize>(
+        &self,
+        topic: &str,
+        type_name: &str,
+        qos: QosProfile,
+    ) -> Result<Publisher<M>, Error> {
+        let full = self.names.resolve_topic(topic)?;
+        let ty = message_type_name(type_name).map_err(Error::Ros)?;
+        let name = Name::parse(&full).map_err(|e| ros_err(&full, e))?;
+        let inner = {
+            let mut n = lock(&self.ros);
+            let t = n.create_topic(&name, ty, &qos).map_err(|e| ros_err(format!("topic {full}"), e))?;
+            n.create_publisher::<M>(&t, Some(qos)).map_err(|e| ros_err(format!("publisher on {full}"), e))?
+        };
+        self.graph.register(inner.guid(), &full);
+        Ok(Publisher { inner, topic: full, graph: Arc::clone(&self.graph) })
+    }
+
+    /// A subscription to `M` on `topic` (resolved and remapped).
+    pub fn subscription<M: Message + Send + Sync + 'static>(
+        &self,
+        topic: &str,
+        qos: QosProfile,
+    ) -> Result<Subscription<M>, Error> {
+        self.subscription_as(topic, M::TYPE_NAME, qos)
+    }
+
+    /// A subscription to any serde type, with its ROS type name.
+    ///
+    /// Samples are taken from DDS as they arrive by a task that stamps them
+    /// (node clock and wall clock) and queues them; the queue keeps the newest
+    /// `depth` samples of the QoS history (1000 for keep-all) and counts what
+    /// it drops.
+    pub fn subscription_as<M>(&self, topic: &str, type_name: &str, qos: QosProfile) -> Result<Subscription<M>, Error>
+    where
+        M: DeserializeOwned + Send + Sync + 'static,
+    {
+        let full = self.names.resolve_topic(topic)?;
+        let ty = message_type_name(type_name).map_err(Error::Ros)?;
+        let name = Name::parse(&full).map_err(|e| ros_err(&full, e))?;
+        let capacity = match qos.history {
+            History::KeepLast { depth } => depth.max(1),
+            History::KeepAll => 1000,
+        };
+        let sub = {
+            let mut n = lock(&self.ros);
+            let t = n.create_topic(&name, ty, &qos).map_err(|e| ros_err(format!("topic {full}"), e))?;
+            n.create_subscription::<M>(&t, Some(qos)).map_err(|e| ros_err(format!("subscription to {full}"), e))?
+        };
+        let guid = sub.guid();
+        self.graph.register(guid, &full);
+        let queue = Arc::new(RecvQueue::new(capacity));
+        let task = self
+            .handle
+            .spawn(forward(sub, Arc::clone(&queue), self.clock.clone(), self.logger.clone(), full.clone()))
+            .abort_handle();
+        Ok(Subscription { queue, topic: full, guid, graph: Arc::clone(&self.graph), task })
+    }
+
+    /// The `/clock` publisher a simulator uses (`/clock` is remappable).
+    pub fn clock_publisher(&self) -> Result<ClockPublisher, Error> {
+        Ok(ClockPublisher { inner: self.publisher::<ClockMsg>("/clock", qos::clock_publisher())? })
+    }
+
+    /// The ros2-client node, for anything this crate does not wrap.
+    pub fn ros2_node(&self) -> MutexGuard<'_, ros2_client::Node> {
+        lock(&self.ros)
+    }
+
+    pub fn ros2_context(&self) -> &Context {
+        &self.context
+    }
+}
+
+impl Drop for Node {
+    fn drop(&mut self) {
+        for t in &self.tasks {
+            t.abort();
+        }
+        if let Some(rt) = self.runtime.take() {
+            rt.shutdown_background();
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Publishers and subscriptions
+
+/// A typed publisher.
+pub struct Publisher<M: Serialize> {
+    inner: ros2_client::Publisher<M>,
+    topic: String,
+    graph: Arc<Graph>,
+}
+
+impl<M: Serialize> Publisher<M> {
+    /// Publishes one message. A reliable publisher whose send window is full
+    /// (see [`qos::command`]) returns an error instead of blocking.
+    pub fn publish(&self, msg: M) -> Result<(), Error> {
+        self.inner.publish(msg).map_err(|e| Error::Publish { topic: self.topic.clone(), reason: e.to_string() })
+    }
+
+    /// The resolved topic name.
+    pub fn topic(&self) -> &str {
+        &self.topic
+    }
+
+    /// Matched subscriptions now.
+    pub fn subscription_count(&self) -> usize {
+        self.graph.count(self.inner.guid())
+    }
+
+    /// Waits until at least `n` subscriptions are matched; `false` on timeout.
+    pub async fn wait_for_subscriptions(&self, n: usize, timeout: Duration) -> bool {
+        self.graph.wait(self.inner.guid(), n, timeout).await
+    }
+
+    pub fn ros2_publisher(&self) -> &ros2_client::Publisher<M> {
+        &self.inner
+    }
+}
+
+/// A received message with when it arrived.
+#[derive(Debug, Clone)]
+pub struct Received<M> {
+    pub msg: M,
+    /// Node clock (ROS time: simulated while `use_sim_time`) when taken from DDS.
+    pub received: Time,
+    /// Wall time RustDDS stamped on arrival.
+    pub received_wall: Time,
+    /// The publisher's source timestamp, if it sent one.
+    pub source_stamp: Option<Time>,
+    /// Per-publisher sequence number.
+    pub sequence: i64,
+}
+
+struct RecvQueue<M> {
+    buf: Mutex<VecDeque<Received<M>>>,
+    capacity: usize,
+    notify: Notify,
+    dropped: AtomicU64,
+    closed: AtomicBool,
+}
+
+impl<M> RecvQueue<M> {
+    fn new(capacity: usize) -> Self {
+        RecvQueue {
+            buf: Mutex::new(VecDeque::with_capacity(capacity.min(1024))),
+            capacity,
+            notify: Notify::new(),
+            dropped: AtomicU64::new(0),
+            closed: AtomicBool::new(false),
+        }
+    }
+
+    fn push(&self, r: Received<M>) {
+        let mut b = lock(&self.buf);
+        if b.len() >= self.capacity {
+            b.pop_front();
+            self.dropped.fetch_add(1, Ordering::Relaxed);
+        }
+        b.push_back(r);
+        drop(b);
+        self.notify.notify_one();
+    }
+
+    fn pop(&self) -> Option<Received<M>> {
+        lock(&self.buf).pop_front()
+    }
+
+    fn close(&self) {
+        self.closed.store(true, Ordering::Release);
+        self.notify.notify_one();
+    }
+}
+
+/// A typed subscription: a queue of [`Received`] messages.
+pub struct Subscription<M> {
+    queue: Arc<RecvQueue<M>>,
+    topic: String,
+    guid: GUID,
+    graph: Arc<Graph>,
+    task: tokio::task::AbortHandle,
+}
+
+impl<M> Subscription<M> {
+    /// The next message, waiting for one; `None` once the node is gone.
+    pub async fn recv(&self) -> Option<Received<M>> {
+        loop {
+            let notified = self.queue.notify.notified();
+            if let Some(r) = self.queue.pop() {
+                return Some(r);
+            }
+            if self.queue.closed.load(Ordering::Acquire) {
+                return None;
+            }
+            notified.await;
+        }
+    }
+
+    /// The next queued message, if any (never waits).
+    pub fn try_recv(&self) -> Option<Received<M>> {
+        self.queue.pop()
+    }
+
+    /// The newest queued message, discarding older ones (for a loop that
+    /// only needs the latest measurement).
+    pub fn latest(&self) -> Option<Received<M>> {
+        let mut b = lock(&self.queue.buf);
+        let last = b.pop_back();
+        b.clear();
+        last
+    }
+
+    /// Every queued message, oldest first.
+    pub fn drain(&self) -> Vec<Received<M>> {
+        lock(&self.queue.buf).drain(..).collect()
+    }
+
+    /// Messages dropped because the queue was full.
+    pub fn dropped(&self) -> u64 {
+        self.queue.dropped.load(Ordering::Relaxed)
+    }
+
+    /// The resolved topic name.
+    pub fn topic(&self) -> &str {
+        &self.topic
+    }
+
+    /// Matched publishers now.
+    pub fn publisher_count(&self) -> usize {
+        self.graph.count(self.guid)
+    }
+
+    /// Waits until at least `n` publishers are matched; `false` on timeout.
+    pub async fn wait_for_publishers(&self, n: usize, timeout: Duration) -> bool {
+        self.graph.wait(self.guid, n, timeout).await
+    }
+}
+
+impl<M> Drop for Subscription<M> {
+    fn drop(&mut self) {
+        self.task.abort();
+    }
+}
+
+async fn forward<M: DeserializeOwned + Send + Sync + 'static>(
+    sub: ros2_client::Subscription<M>,
+    queue: Arc<RecvQueue<M>>,
+    clock: Clock,
+    logger: Logger,
+    topic: String,
+) {
+    let stream = sub.async_stream();
+    pin_mut!(stream);
+    while let Some(r) = stream.next().await {
+        match r {
+            Ok((msg, info)) => queue.push(Received {
+                msg,
+                received: clock.now(),
+                received_wall: info.received_timestamp().map(from_ros_time).unwrap_or_else(Time::now_wall),
+                source_stamp: info.source_timestamp().map(from_ros_time),
+                sequence: info.sequence_number(),
+            }),
+            Err(e) => logger.warn(format_args!("receive on {topic}: {e}")),
+        }
+    }
+    queue.close();
+}
+
+/// Publishes simulated time on `/clock`.
+pub struct ClockPublisher {
+    inner: Publisher<ClockMsg>,
+}
+
+impl ClockPublisher {
+    pub fn publish(&self, t: Time) -> Result<(), Error> {
+        self.inner.publish(ClockMsg { clock: t })
+    }
+
+    pub fn subscription_count(&self) -> usize {
+        self.inner.subscription_count()
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Graph (DDS match events)
+
+struct Graph {
+    matched: Mutex<HashMap<GUID, HashSet<GUID>>>,
+    topics: Mutex<HashMap<GUID, String>>,
+    changes: watch::Sender<u64>,
+}
+
+impl Graph {
+    fn new() -> Graph {
+        Graph {
+            matched: Mutex::new(HashMap::new()),
+            topics: Mutex::new(HashMap::new()),
+            changes: watch::Sender::new(0),
+        }
+    }
+
+    fn register(&self, local: GUID, topic: &str) {
+        lock(&self.topics).insert(local, topic.to_string());
+    }
+
+    fn topic(&self, local: GUID) -> String {
+        lock(&self.topics).get(&local).cloned().unwrap_or_else(|| format!("{local:?}"))
+    }
+
+    fn count(&self, local: GUID) -> usize {
+        lock(&self.matched).get(&local).map_or(0, HashSet::len)
+    }
+
+    async fn wait(&self, local: GUID, n: usize, timeout: Duration) -> bool {
+        let mut rx = self.changes.subscribe();
+        let waiting = async {
+            loop {
+                if self.count(local) >= n {
+                    return true;
+                }
+                if rx.changed().await.is_err() {
+                    return false;
+                }
+            }
+        };
+        tokio::time::timeout(timeout, waiting).await.unwrap_or(false)
+    }
+
+    fn matched(&self, local: GUID, remote: GUID) {
+        lock(&self.matched).entry(local).or_default().insert(remote);
+        self.changes.send_modify(|c| *c += 1);
+    }
+
+    fn lost(&self, remote: impl Fn(&GUID) -> bool) {
+        for set in lock(&self.matched).values_mut() {
+            set.retain(|g| !remote(g));
+        }
+        self.changes.send_modify(|c| *c += 1);
+    }
+}
+
+async fn watch_graph(participant: rustdds::DomainParticipant, graph: Arc<Graph>, logger: Logger) {
+    let listener = participant.status_listener();
+    drop(participant);
+    let stream = listener.as_async_status_stream();
+    pin_mut!(stream);
+    while let Some(event) = stream.next().await {
+        match event {
+            DomainParticipantStatusEvent::RemoteReaderMatched { local_writer, remote_reader } => {
+                graph.matched(local_writer, remote_reader)
+            }
+            DomainParticipantStatusEvent::RemoteWriterMatched { local_reader, remote_writer } => {
+                graph.matched(local_reader, remote_writer)
+            }
+            DomainParticipantStatusEvent::ReaderLost { guid, .. }
+            | DomainParticipantStatusEvent::WriterLost { guid, .. } => graph.lost(|g| *g == guid),
+            DomainParticipantStatusEvent::ParticipantLost { id, .. } => graph.lost(|g| g.prefix == id),
+            DomainParticipantStatusEvent::RemoteReaderQosIncompatible {
+                local_writer,
+                requested_qos,
+                offered_qos,
+                ..
+            } => logger.warn(format_args!(
+                "a subscription to {} requests QoS this publisher does not offer ({}); no data \
+                 flows to it",
+                graph.topic(local_writer),
+                qos_mismatch(&offered_qos, &requested_qos),
+            )),
+            DomainParticipantStatusEvent::RemoteWriterQosIncompatible {
+                local_reader,
+                requested_qos,
+                offered_qos,
+                ..
+            } => logger.warn(format_args!(
+                "a publisher on {} offers QoS this subscription does not accept ({}); no data \
+                 flows from it",
+                graph.topic(local_reader),
+                qos_mismatch(&offered_qos, &requested_qos),
+            )),
+            _ => {}
+        }
+    }
+}
+
+fn qos_mismatch(offered: &rustdds::QosPolicies, requested: &rustdds::QosPolicies) -> String {
+    match offered.compliance_failure_wrt(requested) {
+        Some(policy) => format!("{policy:?} differs"),
+        None => "policies differ".into(),
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Clock
+
+async fn follow_clock(node: Arc<Mutex<ros2_client::Node>>, topic: String, clock: Clock, logger: Logger) {
+    let mut mode = clock.mode();
+    while !*mode.borrow_and_update() {
+        if mode.changed().await.is_err() {
+            return;
+        }
+    }
+    let sub = {
+        let mut n = lock(&node);
+        let created = Name::parse(&topic)
+            .map_err(|e| e.to_string())
+            .and_then(|name| {
+                n.create_topic(&name, ros2_client::MessageTypeName::new("rosgraph_msgs", "Clock"), &qos::clock())
+                    .map_err(|e| e.to_string())
+            })
+            .and_then(|t| n.create_subscription::<ClockMsg>(&t, Some(qos::clock())).map_err(|e| e.to_string()));
+        match created {
+            Ok(s) => s,
+            Err(e) => {
+                logger.error(format_args!("cannot subscribe {topic}: {e}; simulated time stays at zero"));
+                return;
+            }
+        }
+    };
+    logger.debug(format_args!("use_sim_time: following {topic}"));
+    let stream = sub.async_stream();
+    pin_mut!(stream);
+    while let Some(r) = stream.next().await {
+        match r {
+            Ok((m, _)) => clock.set_sim_time(m.clock),
+            Err(e) => logger.warn(format_args!("{topic}: {e}")),
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Parameters
+
+struct ParamShared {
+    table: Mutex<ParamTable>,
+    validator: Option<Arc<Validator>>,
+    updates: watch::Sender<ParamMap>,
+    events: ros2_client::Publisher<raw::ParameterEvent>,
+    clock: Clock,
+    fqn: String,
+    logger: Logger,
+}
+
+impl ParamShared {
+    /// Validates and applies changes (all or nothing), then reports them.
+    fn set(&self, changes: &[(String, ros2_client::ParameterValue)]) -> Result<(), String> {
+        let (changed, view, sim) = {
+            let mut t = lock(&self.table);
+            let accepted = t.try_set(changes, self.validator.as_deref())?;
+            let view = t.node_view(&accepted.values);
+            t.commit(accepted.values);
+            (accepted.changed, view, t.use_sim_time())
+        };
+        if sim != self.clock.is_sim() {
+            self.clock.set_use_sim_time(sim);
+        }
+        for (name, value) in &changed {
+            self.logger.debug(format_args!("parameter {name} set to {value}"));
+        }
+        self.updates.send_if_modified(|current| {
+            if *current == view {
+                false
+            } else {
+                *current = view;
+                true
+            }
+        });
+        self.publish_event(Vec::new(), changed);
+        Ok(())
+    }
+
+    fn publish_event(&self, new: Vec<(String, ParamValue)>, changed: Vec<(String, ParamValue)>) {
+        let conv = |v: Vec<(String, ParamValue)>| {
+            v.into_iter().map(|(name, value)| raw::Parameter { name, value: params::to_raw(&value) }).collect()
+        };
+        let event = raw::ParameterEvent {
+            stamp: to_ros2(self.clock.now()),
+            node: self.fqn.clone(),
+            new_parameters: conv(new),
+            changed_parameters: conv(changed),
+            deleted_parameters: Vec::new(),
+        };
+        if let Err(e) = self.events.publish(event) {
+            self.logger.warn(format_args!("/parameter_events publish: {e}"));
+        }
+    }
+}
+
+struct ParamServers {
+    get: ros2_client::Server<rcl::GetParametersRequest, rcl::GetParametersResponse>,
+    types: ros2_client::Server<rcl::GetParameterTypesRequest, rcl::GetParameterTypesResponse>,
+    list: ros2_client::Server<rcl::ListParametersRequest, rcl::ListParametersResponse>,
+    set: ros2_client::Server<rcl::SetParametersRequest, rcl::SetParametersResponse>,
+    set_atomically: ros2_client::Server<rcl::SetParametersRequest, rcl::SetParametersAtomicallyResponse>,
+    describe: ros2_client::Server<rcl::DescribeParametersRequest, rcl::DescribeParametersResponse>,
+}
+
+impl ParamServers {
+    fn create(node: &mut ros2_client::Node, fqn: &str) -> Result<ParamServers, Error> {
+        // Enhanced is the request/reply mapping of rmw_fastrtps (rclpy's default RMW).
+        let mapping = ServiceMapping::Enhanced;
+        let q = qos::parameter_services();
+        macro_rules! server {
+            ($srv:literal) => {{
+                let service = to_snake($srv);
+                let name = Name::new(fqn, &service).map_err(|e| ros_err(&service, e))?;
+                node.create_server(mapping, &name, &ServiceTypeName::new("rcl_interfaces", $srv), q.clone(), q.clone())
+                    .map_err(|e| ros_err(format!("service {fqn}/{service}"), e))?
+            }};
+        }
+        Ok(ParamServers {
+            get: server!("GetParameters"),
+            types: server!("GetParameterTypes"),
+            list: server!("ListParameters"),
+            set: server!("SetParameters"),
+            set_atomically: server!("SetParametersAtomically"),
+            describe: server!("DescribeParameters"),
+        })
+    }
+}
+
+fn to_snake(camel: &str) -> String {
+    let mut s = String::new();
+    for (i, c) in camel.chars().enumerate() {
+        if c.is_ascii_uppercase() {
+            if i > 0 {
+                s.push('_');
+            }
+            s.push(c.to_ascii_lowercase());
+        } else {
+            s.push(c);
+        }
+    }
+    s
+}
+
+async fn serve_parameters(servers: ParamServers, params: Arc<ParamShared>) {
+    let s = &servers;
+    let mut get = s.get.receive_request_stream();
+    let mut types = s.types.receive_request_stream();
+    let mut list = s.list.receive_request_stream();
+    let mut set = s.set.receive_request_stream();
+    let mut set_atomically = s.set_atomically.receive_request_stream();
+    let mut describe = s.describe.receive_request_stream();
+    let log = &params.logger;
+    let bad = |what: &str, e: &dyn std::fmt::Display| log.warn(format_args!("{what}: {e}"));
+    loop {
+        futures::select! {
+            r = get.select_next_some() => match r {
+                Ok((id, req)) => {
+                    let values = lock(&params.table).get(&req.names);
+                    if let Err(e) = s.get.async_send_response(id, rcl::GetParametersResponse { values }).await {
+                        bad("get_parameters reply", &e);
+                    }
+                }
+                Err(e) => bad("get_parameters request", &e),
+            },
+            r = types.select_next_some() => match r {
+                Ok((id, req)) => {
+                    let values = lock(&params.table).types(&req.names);
+                    if let Err(e) = s.types.async_send_response(id, rcl::GetParameterTypesResponse { values }).await {
+                        bad("get_parameter_types reply", &e);
+                    }
+                }
+                Err(e) => bad("get_parameter_types request", &e),
+            },
+            r = list.select_next_some() => match r {
+                Ok((id, req)) => {
+                    let result = lock(&params.table).list(&req.prefixes, req.depth);
+                    if let Err(e) = s.list.async_send_response(id, rcl::ListParametersResponse { result }).await {
+                        bad("list_parameters reply", &e);
+                    }
+                }
+                Err(e) => bad("list_parameters request", &e),
+            },
+            r = describe.select_next_some() => match r {
+                Ok((id, req)) => {
+                    let values = lock(&params.table).describe(&req.names);
+                    if let Err(e) = s.describe.async_send_response(id, rcl::DescribeParametersResponse { values }).await {
+                        bad("describe_parameters reply", &e);
+                    }
+                }
+                Err(e) => bad("describe_parameters request", &e),
+            },
+            r = set.select_next_some() => match r {
+                Ok((id, req)) => {
+                    // As rclcpp: each parameter is its own atomic set, in order.
+                    let results = req.parameter.into_iter().map(|p| {
+                        let p = ros2_client::Parameter::from(p);
+                        let r = params.set(&[(p.name.clone(), p.value)]);
+                        if let Err(reason) = &r {
+                            log.info(format_args!("set {} refused: {reason}", p.name));
+                        }
+                        raw::SetParametersResult::from(r)
+                    }).collect();
+                    if let Err(e) = s.set.async_send_response(id, rcl::SetParametersResponse { results }).await {
+                        bad("set_parameters reply", &e);
+                    }
+                }
+                Err(e) => bad("set_parameters request", &e),
+            },
+            r = set_atomically.select_next_some() => match r {
+                Ok((id, req)) => {
+                    let changes: Vec<_> = req.parameter.into_iter().map(|p| {
+                        let p = ros2_client::Parameter::from(p);
+                        (p.name, p.value)
+                    }).collect();
+                    let r = params.set(&changes);
+                    if let Err(reason) = &r {
+                        log.info(format_args!("atomic set refused: {reason}"));
+                    }
+                    let result = raw::SetParametersResult::from(r);
+                    if let Err(e) = s.set_atomically.async_send_response(id, rcl::SetParametersAtomicallyResponse { result }).await {
+                        bad("set_parameters_atomically reply", &e);
+                    }
+                }
+                Err(e) => bad("set_parameters_atomically request", &e),
+            },
+        }
+    }
+}
+
+/// Resolves on SIGINT (Ctrl-C) or SIGTERM: a node shell's cue to stop.
+pub async fn shutdown_signal() {
+    use tokio::signal::unix::{signal, SignalKind};
+    let mut term = match signal(SignalKind::terminate()) {
+        Ok(s) => s,
+        Err(_) => {
+            let _ = tokio::signal::ctrl_c().await;
+            return;
+        }
+    };
+    futures::select! {
+        _ = tokio::signal::ctrl_c().fuse() => {},
+        _ = term.recv().fuse() => {},
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn service_names() {
+        assert_eq!(to_snake("GetParameters"), "get_parameters");
+        assert_eq!(to_snake("SetParametersAtomically"), "set_parameters_atomically");
+    }
+
+    #[test]
+    fn queue_keeps_the_newest_and_counts_drops() {
+        let q = RecvQueue::new(2);
+        for i in 0..5 {
+            q.push(Received {
+                msg: i,
+                received: Time::default(),
+                received_wall: Time::default(),
+                source_stamp: None,
+                sequence: i,
+            });
+        }
+        assert_eq!(q.dropped.load(Ordering::Relaxed), 3);
+        assert_eq!(q.pop().unwrap().msg, 3);
+        assert_eq!(q.pop().unwrap().msg, 4);
+        assert!(q.pop().is_none());
+    }
+}

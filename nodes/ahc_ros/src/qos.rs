@@ -1,0 +1,140 @@
+//! QoS profiles named for their use, following ROS 2 practice.
+//!
+//! Every profile sets its history depth: ros2-client's own defaults keep only
+//! the last sample (depth 1). A publisher and a subscription on one topic
+//! should use the same profile; where they differ, DDS matches a reliable
+//! publisher with a best-effort subscription, and a transient-local publisher
+//! with a volatile subscription, but not the other way round.
+//!
+//! | profile | reliability | durability | history | use |
+//! |---|---|---|---|---|
+//! | [`sensor_data`] | best effort | volatile | keep last 10 | measurements; a lost sample is replaced by the next |
+//! | [`sensor_data_depth`] | best effort | volatile | keep last N | 1 kHz streams read in bursts |
+//! | [`command`] | reliable | volatile | keep last 100 | set-points, valve commands: every sample, in order |
+//! | [`latched_status`] | reliable | transient local | keep last N (1..10) | state a late joiner must see |
+//! | [`clock`] | best effort | volatile | keep last 1 | `/clock` subscription (rclcpp `ClockQoS`) |
+//! | [`clock_publisher`] | reliable | volatile | keep last 1 | `/clock` publisher: reaches best-effort and reliable readers |
+//! | [`parameter_services`] | reliable | volatile | keep last 1000 | the six `rcl_interfaces` parameter services (rmw `qos_profile_parameters`) |
+//! | [`parameter_events`] | reliable | volatile | keep last 1000 | `/parameter_events` (rmw `qos_profile_parameter_events`) |
+//! | [`rosout`] | reliable | transient local | keep last 1000, lifespan 10 s | `/rosout` (rcl's rosout profile) |
+//! | [`services`] | reliable | volatile | keep last 10 | other services (rmw `qos_profile_services_default`) |
+
+use ros2_client::qos::{Durability, History, QosProfile, Reliability, WhenFull};
+use std::time::Duration;
+
+/// Depth of [`sensor_data`].
+pub const SENSOR_DATA_DEPTH: usize = 10;
+/// Depth of [`command`].
+pub const COMMAND_DEPTH: usize = 100;
+
+const fn base(reliability: Reliability, durability: Durability, depth: usize) -> QosProfile {
+    QosProfile::subscription_default()
+        .reliability(reliability)
+        .durability(durability)
+        .history(History::KeepLast { depth })
+}
+
+/// Measurements (encoder, pressures, heave): best effort, keep last 10.
+///
+/// ROS's `qos_profile_sensor_data` keeps 5; 10 gives a subscriber that reads
+/// a 1 kHz stream every few milliseconds room for a 10 ms hiccup. A reader
+/// that only wants the newest sample takes the last one of a burst.
+pub const fn sensor_data() -> QosProfile {
+    sensor_data_depth(SENSOR_DATA_DEPTH)
+}
+
+/// [`sensor_data`] with another depth, e.g. 50 for a logger of a 1 kHz stream
+/// that writes to disk in 50 ms batches.
+pub const fn sensor_data_depth(depth: usize) -> QosProfile {
+    base(Reliability::BestEffort, Durability::Volatile, depth)
+}
+
+/// Commands (valve command, regulator set-points): reliable, keep last 100.
+///
+/// Keep-last reliable still drops samples when the reader's queue overflows:
+/// at 1 kHz, depth 10 lost samples under a 12 ms reader stall and depth 100
+/// did not (100 ms of slack). On the publisher side the depth is also
+/// RustDDS's reliable send window: with `WhenFull::Fail`, `publish` never
+/// blocks a control loop; it returns `WouldBlock` only when 100 samples are
+/// still unacknowledged (a reader stalled for 100 ms at 1 kHz).
+pub const fn command() -> QosProfile {
+    base(Reliability::Reliable { when_full: WhenFull::Fail }, Durability::Volatile, COMMAND_DEPTH)
+}
+
+/// Status a late joiner must see (regulator mode, configuration, fault):
+/// reliable, transient local, keep last `depth` (clamped to 1..=10).
+pub const fn latched_status(depth: usize) -> QosProfile {
+    let depth = if depth < 1 {
+        1
+    } else if depth > 10 {
+        10
+    } else {
+        depth
+    };
+    base(Reliability::Reliable { when_full: WhenFull::DEFAULT }, Durability::TransientLocal, depth)
+}
+
+/// The `/clock` subscription, as rclcpp's `ClockQoS`: best effort, keep last 1.
+/// Only the newest time matters.
+pub const fn clock() -> QosProfile {
+    base(Reliability::BestEffort, Durability::Volatile, 1)
+}
+
+/// The `/clock` publisher: reliable, keep last 1. A reliable writer serves
+/// both best-effort (rclcpp, rclpy) and reliable readers. It does not block:
+/// a full window means a reader is behind, and the next tick supersedes.
+pub const fn clock_publisher() -> QosProfile {
+    base(Reliability::Reliable { when_full: WhenFull::Fail }, Durability::Volatile, 1)
+}
+
+/// The parameter services (rmw `qos_profile_parameters`): reliable, volatile, keep last 1000.
+pub const fn parameter_services() -> QosProfile {
+    base(Reliability::Reliable { when_full: WhenFull::DEFAULT }, Durability::Volatile, 1000)
+}
+
+/// `/parameter_events` (rmw `qos_profile_parameter_events`): reliable, volatile, keep last 1000.
+pub const fn parameter_events() -> QosProfile {
+    base(Reliability::Reliable { when_full: WhenFull::DEFAULT }, Durability::Volatile, 1000)
+}
+
+/// `/rosout` (rcl's rosout profile): reliable, transient local, keep last
+/// 1000, lifespan 10 s, so a late `ros2 topic echo /rosout` sees the last 10 s.
+pub const fn rosout() -> QosProfile {
+    base(Reliability::Reliable { when_full: WhenFull::Fail }, Durability::TransientLocal, 1000)
+        .lifespan(Some(Duration::from_secs(10)))
+}
+
+/// Other services (rmw `qos_profile_services_default`): reliable, volatile, keep last 10.
+pub const fn services() -> QosProfile {
+    base(Reliability::Reliable { when_full: WhenFull::DEFAULT }, Durability::Volatile, 10)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn depth(q: &QosProfile) -> usize {
+        match q.history {
+            History::KeepLast { depth } => depth,
+            History::KeepAll => usize::MAX,
+        }
+    }
+
+    #[test]
+    fn every_profile_sets_its_depth() {
+        assert_eq!(depth(&sensor_data()), 10);
+        assert_eq!(depth(&sensor_data_depth(50)), 50);
+        assert_eq!(depth(&command()), 100);
+        assert_eq!(depth(&latched_status(0)), 1);
+        assert_eq!(depth(&latched_status(5)), 5);
+        assert_eq!(depth(&latched_status(99)), 10);
+        assert_eq!(depth(&clock()), 1);
+        assert_eq!(depth(&parameter_events()), 1000);
+        assert_eq!(depth(&rosout()), 1000);
+        assert_eq!(rosout().lifespan, Some(Duration::from_secs(10)));
+        assert_eq!(sensor_data().reliability, Reliability::BestEffort);
+        assert!(matches!(command().reliability, Reliability::Reliable { .. }));
+        assert_eq!(latched_status(1).durability, Durability::TransientLocal);
+        assert_eq!(command().durability, Durability::Volatile);
+    }
+}
