@@ -3,6 +3,7 @@
 mod bench_cmd;
 mod cases;
 mod sim_cmd;
+mod verify_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -22,6 +23,8 @@ enum Command {
     Params(cases::CaseArgs),
     /// Measure the real-time factor of a load case (default rig_500kg_heave1).
     Bench(bench_cmd::BenchArgs),
+    /// Check the model against the thesis' own numbers (exit 1 if any is off).
+    Verify,
 }
 
 fn main() -> ExitCode {
@@ -30,6 +33,7 @@ fn main() -> ExitCode {
         Command::Sim(args) => sim_cmd::run(&args),
         Command::Params(args) => cases::print_params(&args),
         Command::Bench(args) => bench_cmd::run(&args),
+        Command::Verify => verify_cmd::run(),
     };
     match result {
         Ok(code) => code,

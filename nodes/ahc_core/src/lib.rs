@@ -17,3 +17,4 @@ pub mod sim;
 pub mod solver;
 pub mod summary;
 pub mod units;
+pub mod verify;

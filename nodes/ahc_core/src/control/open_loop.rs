@@ -39,12 +39,14 @@ impl OpenLoopProfile {
         }
     }
 
-    /// Parses `t,command` lines (SI: s, -1..1); a first line that is not
-    /// numeric is a header. `source` names the file in errors.
+    /// Parses `t,command` lines (SI: s, -1..1); `#` starts a comment line and
+    /// one non-numeric line before the data is a header. `source` names the
+    /// file in errors.
     pub fn parse_csv(text: &str, source: &str) -> Result<Self, ParamError> {
         let bad =
             |line: usize, why: &str| ParamError::File { origin: source.into(), reason: format!("line {line}: {why}") };
         let mut points: Vec<(f64, f64)> = Vec::new();
+        let mut header_seen = false;
         for (n, line) in text.lines().enumerate() {
             let line = line.trim();
             if line.is_empty() || line.starts_with('#') {
@@ -62,7 +64,7 @@ impl OpenLoopProfile {
                     }
                     points.push((t, c));
                 }
-                _ if points.is_empty() && n == 0 => continue,
+                _ if points.is_empty() && !header_seen => header_seen = true,
                 _ => return Err(bad(n + 1, "expected `time,command`")),
             }
         }
@@ -79,7 +81,7 @@ mod tests {
 
     #[test]
     fn csv_profiles_interpolate_and_hold() {
-        let p = OpenLoopProfile::parse_csv("t,command\n0,0\n1,0.5\n2,-0.5\n", "c.csv").unwrap();
+        let p = OpenLoopProfile::parse_csv("# logged\nt,command\n0,0\n1,0.5\n2,-0.5\n", "c.csv").unwrap();
         assert_eq!(p.command(-1.0), 0.0);
         assert_eq!(p.command(0.5), 0.25);
         assert_eq!(p.command(1.5), 0.0);
