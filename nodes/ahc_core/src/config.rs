@@ -7,7 +7,8 @@
 //! `model`, the parameter files in order, then single overrides.
 
 use crate::control::{DriverParams, RegulatorParams};
-use crate::heave::HeaveParams;
+use crate::heave::{HeaveParams, MruParams};
+use crate::log_params::LoggerParams;
 use crate::params::{check, node_parameters, Configuration, ParamError, ParamMap, ParamValue};
 use crate::plant::{
     drum::DrumParams, fluid::FluidParams, gearbox::GearboxParams, hose::HoseParams, hpu::HpuParams, motor::MotorParams,
@@ -46,6 +47,9 @@ pub struct Config {
     pub driver: DriverParams,
     pub solver: SolverParams,
     pub sim: SimParams,
+    pub mru: MruParams,
+    pub plant: PlantNodeParams,
+    pub logger: LoggerParams,
 }
 
 impl Default for Config {
@@ -69,6 +73,9 @@ impl Default for Config {
             driver: DriverParams::default(),
             solver: SolverParams::default(),
             sim: SimParams::default(),
+            mru: MruParams::default(),
+            plant: PlantNodeParams::default(),
+            logger: LoggerParams::default(),
         }
     }
 }
@@ -94,7 +101,10 @@ impl Configuration for Config {
         self.regulator.validate()?;
         self.driver.validate()?;
         self.solver.validate()?;
-        self.sim.validate()
+        self.sim.validate()?;
+        self.mru.validate()?;
+        self.plant.validate()?;
+        self.logger.validate()
     }
 }
 
@@ -182,6 +192,43 @@ impl SimParams {
             self.csv_rate > 0.0 && self.csv_rate <= 1.0 / self.control_period,
             "must be positive and at most the control rate",
         )
+    }
+}
+
+/// `plant.*`: the plant simulator node.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlantNodeParams {
+    /// Integration step and publication rate of PT1-PT4, encoder and spool, Hz.
+    pub sensor_rate: f64,
+    /// Publication rate of the simulator's ground truth, Hz.
+    pub truth_rate: f64,
+    /// With no valve drive message for this long the valve's input is dead
+    /// (as a cut cable): spool to neutral, s.
+    pub signal_timeout: f64,
+}
+
+impl Default for PlantNodeParams {
+    fn default() -> Self {
+        PlantNodeParams { sensor_rate: 1000.0, truth_rate: 100.0, signal_timeout: 0.1 }
+    }
+}
+
+impl PlantNodeParams {
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check(
+            "plant.sensor_rate",
+            self.sensor_rate,
+            self.sensor_rate >= 10.0 && self.sensor_rate <= 5000.0,
+            "must be 10..5000 Hz",
+        )?;
+        check(
+            "plant.truth_rate",
+            self.truth_rate,
+            self.truth_rate > 0.0 && self.truth_rate <= self.sensor_rate,
+            "must be positive and at most the sensor rate",
+        )?;
+        check("plant.signal_timeout", self.signal_timeout, self.signal_timeout > 0.0, "must be positive")
     }
 }
 

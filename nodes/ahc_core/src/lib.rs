@@ -11,6 +11,7 @@ pub mod config;
 pub mod control;
 pub mod error;
 pub mod heave;
+pub mod log_params;
 pub mod params;
 pub mod plant;
 pub mod sim;

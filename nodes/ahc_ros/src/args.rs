@@ -89,6 +89,17 @@ pub struct ParamOverride {
     pub value: ParamValue,
 }
 
+impl ParamOverride {
+    /// Whether this `-p` applies to the node `node_name` (fully qualified `fqn`).
+    pub fn applies_to(&self, node_name: &str, fqn: &str) -> bool {
+        match &self.node {
+            None => true,
+            Some(target) if target.contains('*') => ahc_core::params::node_pattern_matches(target, fqn),
+            Some(target) => target == node_name || target == fqn,
+        }
+    }
+}
+
 /// Everything ROS took from the command line.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RosArgs {

@@ -38,6 +38,10 @@ standard_message!(
     "std_msgs", Float64, "Float64" { data: f64 }
 );
 standard_message!(
+    /// `std_msgs/msg/Bool` (the suite's emergency stop).
+    "std_msgs", Bool, "Bool" { data: bool }
+);
+standard_message!(
     /// `std_msgs/msg/String`.
     "std_msgs", StringMsg, "String" { data: String }
 );

@@ -55,10 +55,20 @@ pub struct NodeBuilder {
     edits: Vec<(String, SpecEdit)>,
     validator: Option<Arc<Validator>>,
     strict_files: bool,
+    /// Names other nodes of the same system declare: not worth a warning
+    /// when a shared parameter file sets them.
+    elsewhere: Option<Box<dyn Fn(&str) -> bool>>,
     env: Option<DdsEnv>,
 }
 
 impl NodeBuilder {
+    /// Parameter-file names for which `declared_elsewhere` is true are ignored
+    /// without a warning (one `/**` file can serve a whole suite).
+    pub fn declared_elsewhere(mut self, f: impl Fn(&str) -> bool + 'static) -> Self {
+        self.elsewhere = Some(Box::new(f));
+        self
+    }
+
     /// Declares one parameter.
     pub fn declare(mut self, spec: ParamSpec) -> Self {
         self.specs.push(spec);
@@ -141,8 +151,15 @@ impl NodeBuilder {
             edit(spec);
         }
         let mut table = ParamTable::new(specs).map_err(Error::Declaration)?;
-        let warnings =
-            table.apply_overrides(&ros, &node_name, &fqn, |p| std::fs::read_to_string(p), self.strict_files)?;
+        let elsewhere = self.elsewhere.unwrap_or_else(|| Box::new(|_| false));
+        let warnings = table.apply_overrides(
+            &ros,
+            &node_name,
+            &fqn,
+            |p| std::fs::read_to_string(p),
+            self.strict_files,
+            &*elsewhere,
+        )?;
         if let Some(v) = &self.validator {
             v(&table.node_view(table.values())).map_err(Error::Rejected)?;
         }
@@ -278,6 +295,7 @@ impl Node {
             edits: Vec::new(),
             validator: None,
             strict_files: false,
+            elsewhere: None,
             env: None,
         }
     }

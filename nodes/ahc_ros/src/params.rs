@@ -204,6 +204,7 @@ impl ParamTable {
         fqn: &str,
         read_file: impl Fn(&Path) -> std::io::Result<String>,
         strict_files: bool,
+        declared_elsewhere: &dyn Fn(&str) -> bool,
     ) -> Result<Vec<String>, crate::Error> {
         let mut warnings = Vec::new();
         for path in &args.params_files {
@@ -211,6 +212,9 @@ impl ParamTable {
             let source = path.display().to_string();
             let layer = node_parameters(&text, &source, fqn)?;
             for (name, value) in &layer {
+                if !self.specs.contains_key(name) && declared_elsewhere(name) {
+                    continue;
+                }
                 if !self.specs.contains_key(name) && !strict_files {
                     warnings.push(format!("parameter file {source}: `{name}` is not a parameter of {fqn}; ignored"));
                     continue;
@@ -218,12 +222,7 @@ impl ParamTable {
                 self.set_startup(&source, name, value)?;
             }
         }
-        for p in &args.params {
-            if let Some(target) = &p.node {
-                if !node_target_matches(target, node_name, fqn) {
-                    continue;
-                }
-            }
+        for p in args.params.iter().filter(|p| p.applies_to(node_name, fqn)) {
             self.set_startup("-p", &p.name, &p.value)?;
         }
         Ok(warnings)
@@ -411,24 +410,6 @@ pub(crate) fn to_raw(v: &ParamValue) -> raw::ParameterValue {
 /// `-p node:name:=value` targets: a bare node name (any namespace, as
 /// `ahc_core` treats bare names in files), a fully qualified name, or an rcl
 /// wildcard pattern (`*` one token, `**` any number).
-fn node_target_matches(target: &str, node_name: &str, fqn: &str) -> bool {
-    if !target.contains('*') {
-        return target == node_name || target == fqn;
-    }
-    let pat: Vec<&str> = target.trim_start_matches('/').split('/').collect();
-    let name: Vec<&str> = fqn.trim_start_matches('/').split('/').collect();
-    fn go(p: &[&str], n: &[&str]) -> bool {
-        match (p.first(), n.first()) {
-            (None, None) => true,
-            (Some(&"**"), _) => go(&p[1..], n) || (!n.is_empty() && go(p, &n[1..])),
-            (Some(&"*"), Some(_)) => go(&p[1..], &n[1..]),
-            (Some(a), Some(b)) if a == b => go(&p[1..], &n[1..]),
-            _ => false,
-        }
-    }
-    go(&pat, &name)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -504,7 +485,9 @@ mod tests {
             "-p",
             "use_sim_time:=true",
         ]);
-        let warnings = t.apply_overrides(&a, "demo", "/x/demo", files(&[("a.yaml", A), ("b.yaml", B)]), false).unwrap();
+        let warnings = t
+            .apply_overrides(&a, "demo", "/x/demo", files(&[("a.yaml", A), ("b.yaml", B)]), false, &|_| false)
+            .unwrap();
         let v = t.values();
         assert_eq!(v["rate_hz"], ParamValue::Integer(400), "later file wins");
         assert_eq!(v["payload.mass"], ParamValue::Double(300.0), "integer widened to double");
@@ -521,9 +504,16 @@ mod tests {
     fn start_up_errors_name_the_source() {
         let run = |a: &[&str], strict: bool| {
             let mut t = ParamTable::new(specs()).unwrap();
-            t.apply_overrides(&args(a), "demo", "/x/demo", files(&[("a.yaml", A), ("bad.yaml", "/**: [")]), strict)
-                .unwrap_err()
-                .to_string()
+            t.apply_overrides(
+                &args(a),
+                "demo",
+                "/x/demo",
+                files(&[("a.yaml", A), ("bad.yaml", "/**: [")]),
+                strict,
+                &|_| false,
+            )
+            .unwrap_err()
+            .to_string()
         };
         let e = run(&["-p", "rate_hz:=fast"], false);
         assert!(e.contains("rate_hz") && e.contains("integer") && e.contains("-p"), "{e}");
@@ -541,12 +531,16 @@ mod tests {
 
     #[test]
     fn node_targets() {
-        assert!(node_target_matches("demo", "demo", "/x/demo"));
-        assert!(node_target_matches("/x/demo", "demo", "/x/demo"));
-        assert!(!node_target_matches("/demo", "demo", "/x/demo"));
-        assert!(node_target_matches("/**", "demo", "/x/demo"));
-        assert!(node_target_matches("/x/*", "demo", "/x/demo"));
-        assert!(!node_target_matches("/y/*", "demo", "/x/demo"));
+        let targets = |t: &str| {
+            crate::ParamOverride { node: Some(t.into()), name: "x".into(), value: ParamValue::Bool(true) }
+                .applies_to("demo", "/x/demo")
+        };
+        assert!(targets("demo"));
+        assert!(targets("/x/demo"));
+        assert!(!targets("/demo"));
+        assert!(targets("/**"));
+        assert!(targets("/x/*"));
+        assert!(!targets("/y/*"));
     }
 
     #[test]

@@ -100,6 +100,8 @@ pub struct RegulatorParams {
     pub open_loop_step_command: f64,
     /// CSV of `time,command` for the `csv` profile (path, read by the caller).
     pub open_loop_csv: String,
+    /// Rate of the regulator node's status messages, Hz.
+    pub status_rate: f64,
 }
 
 impl Default for RegulatorParams {
@@ -131,6 +133,7 @@ impl Default for RegulatorParams {
             open_loop_step_time: 1.0,
             open_loop_step_command: 0.0,
             open_loop_csv: String::new(),
+            status_rate: 50.0,
         }
     }
 }
@@ -161,6 +164,7 @@ impl RegulatorParams {
             check(&format!("regulator.{name}"), v, v > 0.0 && v <= 1.0, "must be in (0, 1]")?;
         }
         for (name, v) in [
+            ("status_rate", self.status_rate),
             ("heave_filter_delta_t", self.heave_filter_delta_t),
             ("heave_filter_delta_t_accel", self.heave_filter_delta_t_accel),
             ("heave_timeout", self.heave_timeout),

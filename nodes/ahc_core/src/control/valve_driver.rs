@@ -18,17 +18,30 @@ pub struct DriverParams {
     pub d3fp_input: CurrentLoop,
     /// PVES supply voltage U_DC, V.
     pub pves_supply_voltage: f64,
+    /// How often the driver node re-sends its output and checks the timeout, Hz.
+    pub watchdog_rate: f64,
 }
 
 impl Default for DriverParams {
     fn default() -> Self {
-        DriverParams { timeout: 0.05, d3fp_input: CurrentLoop::Voltage, pves_supply_voltage: 24.0 }
+        DriverParams {
+            timeout: 0.05,
+            d3fp_input: CurrentLoop::Voltage,
+            pves_supply_voltage: 24.0,
+            watchdog_rate: 200.0,
+        }
     }
 }
 
 impl DriverParams {
     pub fn validate(&self) -> Result<(), ParamError> {
         check("driver.timeout", self.timeout, self.timeout > 0.0, "must be positive")?;
+        check(
+            "driver.watchdog_rate",
+            self.watchdog_rate,
+            self.watchdog_rate >= 1.0 / self.timeout,
+            "must check at least once per timeout",
+        )?;
         check(
             "driver.pves_supply_voltage",
             self.pves_supply_voltage,

@@ -8,12 +8,14 @@ mod jonswap;
 mod ramp;
 mod segment;
 mod sine;
+mod source;
 
 pub use harmonics::Harmonics;
 pub use jonswap::{jonswap_spectrum, IrregularSea};
 pub use ramp::Ramp;
 pub use segment::HeaveSegment;
 pub use sine::RampedSine;
+pub use source::{MruParams, MruSource};
 
 use crate::params::{check, ParamError};
 use serde::{Deserialize, Serialize};

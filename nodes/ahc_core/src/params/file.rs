@@ -99,7 +99,7 @@ pub fn to_param_file(params: &ParamMap) -> String {
 }
 
 /// rcl's node-name wildcards: `*` matches one name token, `**` any number.
-fn node_pattern_matches(pattern: &str, fqn: &str) -> bool {
+pub fn node_pattern_matches(pattern: &str, fqn: &str) -> bool {
     let pat: Vec<&str> = pattern.trim_start_matches('/').split('/').collect();
     let name: Vec<&str> = fqn.trim_start_matches('/').split('/').collect();
     fn go(p: &[&str], n: &[&str]) -> bool {

@@ -8,7 +8,7 @@
 mod file;
 mod value;
 
-pub use file::{flatten_into, nest, node_parameters, to_param_file, ParamMap};
+pub use file::{flatten_into, nest, node_parameters, node_pattern_matches, to_param_file, ParamMap};
 pub use value::ParamValue;
 
 use serde::{de::DeserializeOwned, Serialize};

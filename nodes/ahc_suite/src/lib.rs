@@ -1,0 +1,8 @@
+//! What the five ahc nodes share: the suite's topics with their types and
+//! QoS ([`topics`]), the conversions between the core's types and the
+//! `ahc_msgs` messages ([`convert`]), and the common start-up of a node from
+//! the standard ROS 2 command line and the suite's parameter files ([`shell`]).
+
+pub mod convert;
+pub mod shell;
+pub mod topics;

@@ -1,0 +1,100 @@
+//! Starting a suite node: the standard ROS 2 command line, the suite's
+//! parameter files resolved exactly as `ahc sim` resolves them (built-in
+//! defaults, the `model` preset, the files, `-p`), then the node with the
+//! parameters of its own sections declared.
+
+use ahc_core::config::{Config, ParamFile};
+use ahc_core::params::{Configuration, ParamError, ParamMap, ParamValue};
+use ahc_ros::{Node, RosArgs};
+
+/// A started node with its configuration.
+pub struct Shell {
+    pub node: Node,
+    pub config: Config,
+    /// The arguments that were not ROS's (program name first), for clap.
+    pub args: Vec<String>,
+    /// Every parameter of the suite, resolved: the base for run-time updates.
+    resolved: ParamMap,
+}
+
+/// Whether `name` belongs to one of `sections` (`"regulator."` is a section,
+/// `"model"` a single name).
+fn in_sections(name: &str, sections: &[&str]) -> bool {
+    sections.iter().any(|s| if s.ends_with('.') { name.starts_with(s) } else { name == *s })
+}
+
+/// Starts node `name` in the default namespace `/ahc`. It declares the
+/// parameters of `sections`; those of `tunable` can be set while it runs,
+/// the rest only at start-up.
+pub fn start(name: &str, sections: &[&str], tunable: &[&str]) -> Result<Shell, String> {
+    let (ros, args) = RosArgs::from_env().map_err(|e| e.to_string())?;
+    let node_name = ros.node_name(name).to_string();
+    let namespace = ros.namespace(name, crate::topics::NAMESPACE).to_string();
+    let fqn = if namespace == "/" { format!("/{node_name}") } else { format!("{namespace}/{node_name}") };
+    let config = resolve(&ros, &node_name, &fqn).map_err(|e| format!("{fqn}: {e}"))?;
+    let resolved = config.to_params();
+    let own: ParamMap =
+        resolved.iter().filter(|(n, _)| in_sections(n, sections)).map(|(n, v)| (n.clone(), v.clone())).collect();
+    let mut builder = Node::builder(name, crate::topics::NAMESPACE, &ros).declare_map(&own);
+    for n in own.keys().filter(|n| !in_sections(n, tunable)) {
+        builder = builder.read_only(n);
+    }
+    let declared = Config::declared();
+    let base = resolved.clone();
+    let node = builder
+        .declared_elsewhere(move |n| declared.contains_key(n))
+        .validator(move |candidate| with_update(&base, candidate).map(drop).map_err(|e| e.to_string()))
+        .build()
+        .map_err(|e| e.to_string())?;
+    Ok(Shell { node, config, args, resolved })
+}
+
+impl Shell {
+    /// The configuration with the node's current parameters applied (after a
+    /// `ros2 param set`; the validator has already accepted them).
+    pub fn updated(&self, params: &ParamMap) -> Result<Config, ParamError> {
+        with_update(&self.resolved, params)
+    }
+}
+
+fn with_update(base: &ParamMap, update: &ParamMap) -> Result<Config, ParamError> {
+    let mut all = base.clone();
+    all.extend(update.iter().map(|(k, v)| (k.clone(), v.clone())));
+    Config::from_layers([("parameters", &all)])
+}
+
+/// The suite's configuration for one node from its `--params-file`s and `-p`s.
+fn resolve(ros: &RosArgs, node_name: &str, fqn: &str) -> Result<Config, String> {
+    let texts = ros
+        .params_files
+        .iter()
+        .map(|p| {
+            std::fs::read_to_string(p)
+                .map(|t| (p.display().to_string(), t))
+                .map_err(|e| format!("cannot read {}: {e}", p.display()))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let files: Vec<ParamFile> = texts.iter().map(|(n, t)| ParamFile { name: n, text: t }).collect();
+    let declared = Config::declared();
+    // `-p` for another node's parameter is that node's business.
+    let overrides: Vec<(String, ParamValue)> = ros
+        .params
+        .iter()
+        .filter(|p| p.applies_to(node_name, fqn) && declared.contains_key(&p.name))
+        .map(|p| (p.name.clone(), p.value.clone()))
+        .collect();
+    Config::load(&files, &overrides, fqn).map_err(|e| e.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sections_select_names() {
+        assert!(in_sections("regulator.kp", &["regulator."]));
+        assert!(!in_sections("regulatorx", &["regulator."]));
+        assert!(in_sections("model", &["model"]));
+        assert!(!in_sections("model.x", &["model"]));
+    }
+}
