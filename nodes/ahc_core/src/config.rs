@@ -169,11 +169,14 @@ pub struct SimParams {
     pub control_period: f64,
     /// CSV sample rate, Hz.
     pub csv_rate: f64,
+    /// ROS time (s) at which the suite's heave starts (its t = 0), shared by
+    /// the nodes so that they agree on the sea; 0: when each node starts.
+    pub start_time: f64,
 }
 
 impl Default for SimParams {
     fn default() -> Self {
-        SimParams { duration: 60.0, control_period: 1e-3, csv_rate: 100.0 }
+        SimParams { duration: 60.0, control_period: 1e-3, csv_rate: 100.0, start_time: 0.0 }
     }
 }
 

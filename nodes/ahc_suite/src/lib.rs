@@ -5,4 +5,5 @@
 
 pub mod convert;
 pub mod shell;
+pub mod ticker;
 pub mod topics;
