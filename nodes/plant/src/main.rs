@@ -1,0 +1,183 @@
+//! `ahc-plant`: the winch plant simulator in real time. Every 1/`plant.sensor_rate`
+//! it applies the latest valve drive, advances the model and publishes what
+//! the rig's sensors measure (`rig/pressures`, `rig/encoder`, `rig/spool`),
+//! and the ground truth (`sim/truth`) at `plant.truth_rate`. With
+//! `use_sim_time` it is the suite's clock and publishes `/clock`.
+
+mod latency;
+
+use ahc_core::heave::Application;
+use ahc_core::plant::valve::ElectricalSignal;
+use ahc_core::plant::Plant;
+use ahc_msgs::{Encoder, HeaveState, PayloadTruth, RigPressures, SpoolFeedback, Time, ValveDrive};
+use ahc_ros::{ros_error, ros_info, ros_warn, Node, TimeExt};
+use ahc_suite::convert::{self, Sequence};
+use ahc_suite::ticker::Ticker;
+use ahc_suite::{shell, topics};
+use latency::Latency;
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+/// Parameters the plant declares: the whole physical model, and the valve's
+/// electrical interface that the driver shares.
+const SECTIONS: &[&str] = &[
+    "model",
+    "gravity",
+    "heave.",
+    "hpu.",
+    "fluid.",
+    "valve.",
+    "hose.",
+    "motor.",
+    "gearbox.",
+    "drum.",
+    "wire.",
+    "sheave.",
+    "payload.",
+    "sensors.",
+    "solver.",
+    "plant.",
+    "driver.d3fp_input",
+    "driver.pves_supply_voltage",
+    "sim.start_time",
+];
+
+/// At most this many periods are caught up after a stall.
+const MAX_CATCH_UP: u32 = 50;
+
+fn main() -> ExitCode {
+    shell::main("ahc-plant", run)
+}
+
+async fn run() -> Result<(), String> {
+    let shell = shell::start("plant", SECTIONS, &[])?;
+    let stop = Arc::new(AtomicBool::new(false));
+    let worker = {
+        let stop = Arc::clone(&stop);
+        std::thread::Builder::new()
+            .name("plant".into())
+            .spawn(move || simulate(shell, &stop))
+            .map_err(|e| e.to_string())?
+    };
+    ahc_ros::shutdown_signal().await;
+    stop.store(true, Ordering::Release);
+    worker.join().map_err(|_| "the plant thread panicked".to_string())?
+}
+
+fn simulate(shell: shell::Shell, stop: &AtomicBool) -> Result<(), String> {
+    let node = &shell.node;
+    let cfg = &shell.config;
+    let err = |e: ahc_ros::Error| e.to_string();
+    let pressures = node.publisher::<RigPressures>(topics::PRESSURES.name, (topics::PRESSURES.qos)()).map_err(err)?;
+    let encoder = node.publisher::<Encoder>(topics::ENCODER.name, (topics::ENCODER.qos)()).map_err(err)?;
+    let spool = node.publisher::<SpoolFeedback>(topics::SPOOL.name, (topics::SPOOL.qos)()).map_err(err)?;
+    let truth = node.publisher::<PayloadTruth>(topics::TRUTH.name, (topics::TRUTH.qos)()).map_err(err)?;
+    let drives = node.subscription::<ValveDrive>(topics::VALVE_DRIVE.name, (topics::VALVE_DRIVE.qos)()).map_err(err)?;
+    let heave = node.subscription::<HeaveState>(topics::HEAVE.name, (topics::HEAVE.qos)()).map_err(err)?;
+    let sim_time = node.clock().is_sim();
+    let clock = if sim_time { Some(node.clock_publisher().map_err(err)?) } else { None };
+
+    let mut plant = Plant::new(cfg).map_err(|e| e.to_string())?;
+    let dt = 1.0 / cfg.plant.sensor_rate;
+    let truth_every = (cfg.plant.sensor_rate / cfg.plant.truth_rate).round().max(1.0) as u64;
+    let travel = cfg.travel_per_rad();
+    let mut signal = ElectricalSignal::Disabled;
+    let mut last_drive: Option<f64> = None;
+    let mut valve_live = false;
+    let mut heave_z = 0.0;
+    let mut seq = [Sequence::default(); 4];
+    let mut latency = Latency::default();
+    let mut ticker = Ticker::new(cfg.plant.sensor_rate);
+    let mut tick: u64 = 0;
+    ros_info!(
+        node.logger(),
+        "plant up: {} valve, {} kg, {:.0} Hz sensors{}",
+        format!("{:?}", cfg.valve.kind).to_lowercase(),
+        cfg.payload.mass,
+        cfg.plant.sensor_rate,
+        if sim_time { ", publishing /clock" } else { "" }
+    );
+    while !stop.load(Ordering::Acquire) {
+        let periods = ticker.wait().min(MAX_CATCH_UP);
+        for r in drives.drain() {
+            // Taken from DDS by the subscription's own task, not at this tick.
+            latency.add(r.received.secs_since(r.msg.header.stamp));
+            signal = convert::electrical_signal(
+                &r.msg,
+                cfg.valve.kind,
+                cfg.driver.d3fp_input,
+                cfg.driver.pves_supply_voltage,
+            );
+            last_drive = Some(plant.time());
+        }
+        // No drive for longer than the timeout: the valve's input is dead.
+        let live = last_drive.is_some_and(|t| plant.time() - t <= cfg.plant.signal_timeout);
+        if live != valve_live {
+            if live {
+                ros_info!(node.logger(), "valve drive present");
+            } else if last_drive.is_some() {
+                ros_warn!(
+                    node.logger(),
+                    "no valve drive for {:.0} ms: valve without command (neutral)",
+                    cfg.plant.signal_timeout * 1e3
+                );
+            }
+            valve_live = live;
+        }
+        plant.write(if live { &signal } else { &ElectricalSignal::Disabled });
+        for _ in 0..periods {
+            if let Err(e) = plant.advance(dt) {
+                ros_error!(node.logger(), "plant stopped: {e}");
+                return Err(e.to_string());
+            }
+        }
+        if let Some(h) = heave.latest() {
+            heave_z = h.msg.heave;
+        }
+        let stamp_now = stamp(node, sim_time, plant.time());
+        if let Some(c) = &clock {
+            c.publish(stamp_now).map_err(err)?;
+        }
+        let header = ahc_msgs::Header { stamp: stamp_now, frame_id: "winch".into() };
+        let m = plant.read();
+        let published = [
+            pressures.publish(convert::pressures(&m, header.clone(), seq[0].next())),
+            encoder.publish(convert::encoder(&m, travel, header.clone(), seq[1].next())),
+            spool.publish(convert::spool(&m, header.clone(), seq[2].next())),
+        ];
+        for e in published.into_iter().filter_map(Result::err) {
+            ros_error!(node.logger(), "{e}");
+        }
+        if tick % truth_every == 0 {
+            let t = plant.truth();
+            let (deviation, applied) = match cfg.heave.application {
+                Application::Vessel => (t.displacement, t.outputs.heave),
+                // As the PLC computed it: hook displacement plus the heave it compensates.
+                Application::Rig => (t.displacement + heave_z, 0.0),
+            };
+            if let Err(e) = truth.publish(convert::truth(&t, deviation, applied, header, seq[3].next())) {
+                ros_error!(node.logger(), "{e}");
+            }
+        }
+        tick += 1;
+    }
+    ros_info!(
+        node.logger(),
+        "stopped at t = {:.3} s after {tick} ticks; encoder to valve drive latency: {}",
+        plant.time(),
+        latency.report()
+    );
+    latency.write_if_asked().map_err(|e| format!("latency report: {e}"))?;
+    Ok(())
+}
+
+/// The time stamp of the plant's samples: its own time in sim-time mode
+/// (it is the clock), else the node's clock.
+fn stamp(node: &Node, sim_time: bool, t: f64) -> Time {
+    if sim_time {
+        Time::from_secs_f64(t)
+    } else {
+        node.now()
+    }
+}
