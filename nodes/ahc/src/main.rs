@@ -2,6 +2,8 @@
 
 mod bench_cmd;
 mod cases;
+mod launch_cmd;
+mod plot_cmd;
 mod sim_cmd;
 mod verify_cmd;
 
@@ -25,6 +27,10 @@ enum Command {
     Bench(bench_cmd::BenchArgs),
     /// Check the model against the thesis' own numbers (exit 1 if any is off).
     Verify,
+    /// Run the five-node ROS 2 suite on a parameter file and print the summary.
+    Launch(launch_cmd::LaunchArgs),
+    /// Render a run directory's figures (PNG) from its channels.csv.
+    Plot(plot_cmd::PlotArgs),
 }
 
 fn main() -> ExitCode {
@@ -34,6 +40,8 @@ fn main() -> ExitCode {
         Command::Params(args) => cases::print_params(&args),
         Command::Bench(args) => bench_cmd::run(&args),
         Command::Verify => verify_cmd::run(),
+        Command::Launch(args) => launch_cmd::run(&args),
+        Command::Plot(args) => plot_cmd::run(&args),
     };
     match result {
         Ok(code) => code,

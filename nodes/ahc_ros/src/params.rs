@@ -223,6 +223,10 @@ impl ParamTable {
             }
         }
         for p in args.params.iter().filter(|p| p.applies_to(node_name, fqn)) {
+            // A `-p` given to a whole system may be another node's parameter.
+            if !self.specs.contains_key(&p.name) && declared_elsewhere(&p.name) {
+                continue;
+            }
             self.set_startup("-p", &p.name, &p.value)?;
         }
         Ok(warnings)

@@ -1,0 +1,231 @@
+//! `ahc launch`: the whole suite as five processes over DDS on one parameter
+//! file; progress on the terminal; a clean stop (SIGINT, then SIGTERM, then
+//! SIGKILL) at the end or on Ctrl-C; the same summary as `ahc sim`, computed
+//! from the suite's own topics.
+
+use crate::cases::{self, CaseArgs};
+use ahc_core::sim::Record;
+use ahc_core::summary::SummaryBuilder;
+use ahc_msgs::{Encoder, HeaveState, PayloadTruth, RegulatorStatus, RigPressures, SpoolFeedback};
+use ahc_ros::{Node, RosArgs, TimeExt};
+use ahc_suite::topics;
+use clap::Args;
+use nix::sys::signal::{kill, Signal};
+use nix::unistd::Pid;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitCode, Stdio};
+use std::time::{Duration, Instant};
+
+#[derive(Args, Debug)]
+pub struct LaunchArgs {
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// Run time, s (default: `sim.duration` of the case).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Run directory for the logger's recording and the nodes' logs
+    /// (default: runs/<case>-<unix time>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// The suite's nodes and their binaries (found beside `ahc`).
+const NODES: [(&str, &str); 5] =
+    [("mru", "ahc-mru"), ("plant", "ahc-plant"), ("regulator", "ahc-regulator"), ("valve_driver", "ahc-valve-driver"), ("logger", "ahc-logger")];
+
+/// How long the plant may take to come up and publish, s.
+const START_TIMEOUT: f64 = 30.0;
+
+struct Running {
+    name: &'static str,
+    child: Child,
+}
+
+pub fn run(args: &LaunchArgs) -> Result<ExitCode, String> {
+    let params = args.case.params.clone().ok_or("ahc launch needs a parameter file (e.g. params/load_cases/rig_500kg_heave1.yaml)")?;
+    let params = params.canonicalize().map_err(|e| format!("{}: {e}", params.display()))?;
+    let case = cases::load(&args.case)?;
+    let mut cfg = case.config;
+    if let Some(d) = args.duration {
+        if !(d.is_finite() && d > 0.0) {
+            return Err(format!("--duration must be a positive number of seconds, got {d}"));
+        }
+        cfg.sim.duration = d;
+    }
+    let start_time = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_err(|e| e.to_string())?.as_secs_f64();
+    let out = match &args.out {
+        Some(o) => o.clone(),
+        None => PathBuf::from("runs").join(format!("{}-{}", params.file_stem().and_then(|s| s.to_str()).unwrap_or("run"), start_time as u64)),
+    };
+    std::fs::create_dir_all(out.join("logs")).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let out = out.canonicalize().map_err(|e| e.to_string())?;
+    let bin_dir = std::env::current_exe().map_err(|e| e.to_string())?.parent().map(Path::to_path_buf).ok_or("no directory for the ahc binary")?;
+
+    let mut extra = vec!["-p".to_string(), format!("sim.start_time:={start_time:.6}")];
+    for s in &args.case.set {
+        let (name, value) = s.split_once('=').ok_or_else(|| format!("--set {s}: expected NAME=VALUE"))?;
+        extra.extend(["-p".to_string(), format!("{name}:={value}")]);
+    }
+    let mut running = Vec::new();
+    for (name, binary) in NODES {
+        let path = bin_dir.join(binary);
+        let log = std::fs::File::create(out.join("logs").join(format!("{name}.log"))).map_err(|e| e.to_string())?;
+        let mut cmd = Command::new(&path);
+        cmd.arg("--ros-args").arg("--params-file").arg(&params).args(&extra);
+        if name == "logger" {
+            cmd.arg("-p").arg(format!("logger.directory:={}", out.display()));
+        }
+        let child = cmd
+            .stdin(Stdio::null())
+            .stdout(log.try_clone().map_err(|e| e.to_string())?)
+            .stderr(log)
+            .spawn()
+            .map_err(|e| format!("cannot start {} ({}): {e}; build the workspace first (cargo build --release)", name, path.display()));
+        match child {
+            Ok(child) => running.push(Running { name, child }),
+            Err(e) => {
+                stop_all(&mut running);
+                return Err(e);
+            }
+        }
+    }
+    eprintln!("ahc launch: {} with {} nodes, logs in {}", params.display(), running.len(), out.join("logs").display());
+    let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().map_err(|e| e.to_string())?;
+    let result = rt.block_on(supervise(&cfg, &mut running, &out));
+    let stopped = stop_all(&mut running);
+    let summary = result?;
+    println!("ahc launch: {}", params.display());
+    for line in summary {
+        println!("  {line}");
+    }
+    for (name, status) in &stopped {
+        println!("  node {name:<13} {status}");
+    }
+    println!("  run directory            {}", out.display());
+    Ok(if stopped.iter().all(|(_, s)| s == "stopped cleanly") { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+}
+
+/// Watches the run through the suite's topics until its duration has passed
+/// (plant time) or Ctrl-C; returns the summary lines.
+async fn supervise(cfg: &ahc_core::config::Config, running: &mut [Running], out: &Path) -> Result<Vec<String>, String> {
+    let node = Node::builder("launcher", topics::NAMESPACE, &RosArgs::default()).build().map_err(|e| e.to_string())?;
+    let err = |e: ahc_ros::Error| e.to_string();
+    let encoder = node.subscription::<Encoder>(topics::ENCODER.name, (topics::ENCODER.qos)()).map_err(err)?;
+    let pressures = node.subscription::<RigPressures>(topics::PRESSURES.name, (topics::PRESSURES.qos)()).map_err(err)?;
+    let spool = node.subscription::<SpoolFeedback>(topics::SPOOL.name, (topics::SPOOL.qos)()).map_err(err)?;
+    let truth = node.subscription::<PayloadTruth>(topics::TRUTH.name, (topics::TRUTH.qos)()).map_err(err)?;
+    let status = node.subscription::<RegulatorStatus>(topics::REGULATOR_STATUS.name, (topics::REGULATOR_STATUS.qos)()).map_err(err)?;
+    let heave = node.subscription::<HeaveState>(topics::HEAVE.name, (topics::HEAVE.qos)()).map_err(err)?;
+    let mut summary = SummaryBuilder::new(cfg);
+    let mut record = Record::default();
+    let mut first: Option<ahc_msgs::Time> = None;
+    let (mut mode, mut last_progress) = (RegulatorStatus::MODE_OFF, Instant::now());
+    let started = Instant::now();
+    let wall = Instant::now();
+    let ctrl_c = tokio::signal::ctrl_c();
+    tokio::pin!(ctrl_c);
+    let mut check = tokio::time::interval(Duration::from_millis(200));
+    loop {
+        tokio::select! {
+            Some(e) = encoder.recv() => {
+                let t0 = *first.get_or_insert(e.msg.header.stamp);
+                record.t = e.msg.header.stamp.secs_since(t0);
+                record.truth.motor_speed = e.msg.motor_speed;
+                if let Some(p) = pressures.latest() {
+                    record.truth.outputs.p_motor_a = p.msg.p_a;
+                    record.truth.outputs.p_motor_b = p.msg.p_b;
+                }
+                if let Some(s) = spool.latest() {
+                    record.truth.spool = s.msg.spool;
+                }
+                if let Some(h) = heave.latest() {
+                    record.heave.z = h.msg.heave;
+                    record.heave.rate = h.msg.heave_rate;
+                }
+                if let Some(t) = truth.latest() {
+                    record.deviation = t.msg.deviation;
+                    record.truth.outputs.motor_flow = t.msg.motor_flow;
+                }
+                summary.add(&record);
+                if record.t >= cfg.sim.duration {
+                    break;
+                }
+            }
+            _ = check.tick() => {
+                if let Some(s) = status.latest() {
+                    mode = s.msg.mode;
+                }
+                for r in running.iter_mut() {
+                    if let Ok(Some(status)) = r.child.try_wait() {
+                        return Err(format!("node {} exited early ({status}); see {}", r.name, out.join("logs").join(format!("{}.log", r.name)).display()));
+                    }
+                }
+                if first.is_none() && started.elapsed().as_secs_f64() > START_TIMEOUT {
+                    return Err(format!("no encoder sample from the plant within {START_TIMEOUT} s; see the logs in {}", out.join("logs").display()));
+                }
+                if last_progress.elapsed() >= Duration::from_secs(2) {
+                    last_progress = Instant::now();
+                    eprintln!(
+                        "ahc launch: t {:6.1} / {:.1} s  deviation {:7.2} mm  mode {}  ({:.0} s elapsed)",
+                        record.t, cfg.sim.duration, record.deviation * 1e3, mode_name(mode), wall.elapsed().as_secs_f64()
+                    );
+                }
+            }
+            _ = &mut ctrl_c => {
+                eprintln!("ahc launch: interrupted, stopping the suite");
+                break;
+            }
+        }
+    }
+    let s = summary.finish(Default::default());
+    let mut lines = s.lines(Some(wall.elapsed().as_secs_f64()));
+    // The solver's work is the plant's, not visible here.
+    lines.retain(|l| !l.starts_with("solver steps"));
+    Ok(lines)
+}
+
+fn mode_name(m: u8) -> &'static str {
+    match m {
+        RegulatorStatus::MODE_AHC => "AHC",
+        RegulatorStatus::MODE_HOLD => "HOLD",
+        RegulatorStatus::MODE_OPEN_LOOP => "OPEN LOOP",
+        _ => "-",
+    }
+}
+
+/// SIGINT to every node, then SIGTERM to those still running after 5 s, then
+/// SIGKILL after 3 s more; returns how each one ended.
+fn stop_all(running: &mut Vec<Running>) -> Vec<(&'static str, String)> {
+    for r in running.iter() {
+        let _ = kill(Pid::from_raw(r.child.id() as i32), Signal::SIGINT);
+    }
+    let mut ended: Vec<(&'static str, String)> = Vec::new();
+    for (signal, grace) in [(None, 5.0), (Some(Signal::SIGTERM), 3.0), (Some(Signal::SIGKILL), 2.0)] {
+        if let Some(sig) = signal {
+            for r in running.iter() {
+                let _ = kill(Pid::from_raw(r.child.id() as i32), sig);
+            }
+        }
+        let deadline = Instant::now() + Duration::from_secs_f64(grace);
+        while !running.is_empty() && Instant::now() < deadline {
+            running.retain_mut(|r| match r.child.try_wait() {
+                Ok(Some(status)) => {
+                    let how = match (signal, status.success()) {
+                        (None, true) => "stopped cleanly".to_string(),
+                        (None, false) => format!("stopped with {status}"),
+                        (Some(s), _) => format!("needed {s:?} ({status})"),
+                    };
+                    ended.push((r.name, how));
+                    false
+                }
+                _ => true,
+            });
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
+    for r in running.drain(..) {
+        ended.push((r.name, "did not stop".into()));
+    }
+    ended.sort_by_key(|(n, _)| NODES.iter().position(|(m, _)| m == n));
+    ended
+}
