@@ -4,16 +4,15 @@
 //! from the suite's own topics.
 
 use crate::cases::{self, CaseArgs};
+use crate::processes::{self, stop_all, Running, NODES};
 use ahc_core::sim::Record;
 use ahc_core::summary::SummaryBuilder;
 use ahc_msgs::{Encoder, HeaveState, PayloadTruth, RegulatorStatus, RigPressures, SpoolFeedback};
 use ahc_ros::{Node, RosArgs, TimeExt};
 use ahc_suite::topics;
 use clap::Args;
-use nix::sys::signal::{kill, Signal};
-use nix::unistd::Pid;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, ExitCode, Stdio};
+use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 #[derive(Args, Debug)]
@@ -29,20 +28,15 @@ pub struct LaunchArgs {
     pub out: Option<PathBuf>,
 }
 
-/// The suite's nodes and their binaries (found beside `ahc`).
-const NODES: [(&str, &str); 5] =
-    [("mru", "ahc-mru"), ("plant", "ahc-plant"), ("regulator", "ahc-regulator"), ("valve_driver", "ahc-valve-driver"), ("logger", "ahc-logger")];
-
 /// How long the plant may take to come up and publish, s.
 const START_TIMEOUT: f64 = 30.0;
 
-struct Running {
-    name: &'static str,
-    child: Child,
-}
-
 pub fn run(args: &LaunchArgs) -> Result<ExitCode, String> {
-    let params = args.case.params.clone().ok_or("ahc launch needs a parameter file (e.g. params/load_cases/rig_500kg_heave1.yaml)")?;
+    let params = args
+        .case
+        .params
+        .clone()
+        .ok_or("ahc launch needs a parameter file (e.g. params/load_cases/rig_500kg_heave1.yaml)")?;
     let params = params.canonicalize().map_err(|e| format!("{}: {e}", params.display()))?;
     let case = cases::load(&args.case)?;
     let mut cfg = case.config;
@@ -52,37 +46,36 @@ pub fn run(args: &LaunchArgs) -> Result<ExitCode, String> {
         }
         cfg.sim.duration = d;
     }
-    let start_time = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_err(|e| e.to_string())?.as_secs_f64();
+    let start_time =
+        std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_err(|e| e.to_string())?.as_secs_f64();
     let out = match &args.out {
         Some(o) => o.clone(),
-        None => PathBuf::from("runs").join(format!("{}-{}", params.file_stem().and_then(|s| s.to_str()).unwrap_or("run"), start_time as u64)),
+        None => PathBuf::from("runs").join(format!(
+            "{}-{}",
+            params.file_stem().and_then(|s| s.to_str()).unwrap_or("run"),
+            start_time as u64
+        )),
     };
     std::fs::create_dir_all(out.join("logs")).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let out = out.canonicalize().map_err(|e| e.to_string())?;
-    let bin_dir = std::env::current_exe().map_err(|e| e.to_string())?.parent().map(Path::to_path_buf).ok_or("no directory for the ahc binary")?;
-
-    let mut extra = vec!["-p".to_string(), format!("sim.start_time:={start_time:.6}")];
+    let mut extra = vec![
+        "--params-file".to_string(),
+        params.display().to_string(),
+        "-p".into(),
+        format!("sim.start_time:={start_time:.6}"),
+    ];
     for s in &args.case.set {
         let (name, value) = s.split_once('=').ok_or_else(|| format!("--set {s}: expected NAME=VALUE"))?;
         extra.extend(["-p".to_string(), format!("{name}:={value}")]);
     }
     let mut running = Vec::new();
-    for (name, binary) in NODES {
-        let path = bin_dir.join(binary);
-        let log = std::fs::File::create(out.join("logs").join(format!("{name}.log"))).map_err(|e| e.to_string())?;
-        let mut cmd = Command::new(&path);
-        cmd.arg("--ros-args").arg("--params-file").arg(&params).args(&extra);
+    for (name, _) in NODES {
+        let mut node_args = extra.clone();
         if name == "logger" {
-            cmd.arg("-p").arg(format!("logger.directory:={}", out.display()));
+            node_args.extend(["-p".to_string(), format!("logger.directory:={}", out.display())]);
         }
-        let child = cmd
-            .stdin(Stdio::null())
-            .stdout(log.try_clone().map_err(|e| e.to_string())?)
-            .stderr(log)
-            .spawn()
-            .map_err(|e| format!("cannot start {} ({}): {e}; build the workspace first (cargo build --release)", name, path.display()));
-        match child {
-            Ok(child) => running.push(Running { name, child }),
+        match processes::start(name, &node_args, &out.join("logs").join(format!("{name}.log")), &[]) {
+            Ok(r) => running.push(r),
             Err(e) => {
                 stop_all(&mut running);
                 return Err(e);
@@ -111,10 +104,13 @@ async fn supervise(cfg: &ahc_core::config::Config, running: &mut [Running], out:
     let node = Node::builder("launcher", topics::NAMESPACE, &RosArgs::default()).build().map_err(|e| e.to_string())?;
     let err = |e: ahc_ros::Error| e.to_string();
     let encoder = node.subscription::<Encoder>(topics::ENCODER.name, (topics::ENCODER.qos)()).map_err(err)?;
-    let pressures = node.subscription::<RigPressures>(topics::PRESSURES.name, (topics::PRESSURES.qos)()).map_err(err)?;
+    let pressures =
+        node.subscription::<RigPressures>(topics::PRESSURES.name, (topics::PRESSURES.qos)()).map_err(err)?;
     let spool = node.subscription::<SpoolFeedback>(topics::SPOOL.name, (topics::SPOOL.qos)()).map_err(err)?;
     let truth = node.subscription::<PayloadTruth>(topics::TRUTH.name, (topics::TRUTH.qos)()).map_err(err)?;
-    let status = node.subscription::<RegulatorStatus>(topics::REGULATOR_STATUS.name, (topics::REGULATOR_STATUS.qos)()).map_err(err)?;
+    let status = node
+        .subscription::<RegulatorStatus>(topics::REGULATOR_STATUS.name, (topics::REGULATOR_STATUS.qos)())
+        .map_err(err)?;
     let heave = node.subscription::<HeaveState>(topics::HEAVE.name, (topics::HEAVE.qos)()).map_err(err)?;
     let mut summary = SummaryBuilder::new(cfg);
     let mut record = Record::default();
@@ -191,41 +187,4 @@ fn mode_name(m: u8) -> &'static str {
         RegulatorStatus::MODE_OPEN_LOOP => "OPEN LOOP",
         _ => "-",
     }
-}
-
-/// SIGINT to every node, then SIGTERM to those still running after 5 s, then
-/// SIGKILL after 3 s more; returns how each one ended.
-fn stop_all(running: &mut Vec<Running>) -> Vec<(&'static str, String)> {
-    for r in running.iter() {
-        let _ = kill(Pid::from_raw(r.child.id() as i32), Signal::SIGINT);
-    }
-    let mut ended: Vec<(&'static str, String)> = Vec::new();
-    for (signal, grace) in [(None, 5.0), (Some(Signal::SIGTERM), 3.0), (Some(Signal::SIGKILL), 2.0)] {
-        if let Some(sig) = signal {
-            for r in running.iter() {
-                let _ = kill(Pid::from_raw(r.child.id() as i32), sig);
-            }
-        }
-        let deadline = Instant::now() + Duration::from_secs_f64(grace);
-        while !running.is_empty() && Instant::now() < deadline {
-            running.retain_mut(|r| match r.child.try_wait() {
-                Ok(Some(status)) => {
-                    let how = match (signal, status.success()) {
-                        (None, true) => "stopped cleanly".to_string(),
-                        (None, false) => format!("stopped with {status}"),
-                        (Some(s), _) => format!("needed {s:?} ({status})"),
-                    };
-                    ended.push((r.name, how));
-                    false
-                }
-                _ => true,
-            });
-            std::thread::sleep(Duration::from_millis(20));
-        }
-    }
-    for r in running.drain(..) {
-        ended.push((r.name, "did not stop".into()));
-    }
-    ended.sort_by_key(|(n, _)| NODES.iter().position(|(m, _)| m == n));
-    ended
 }

@@ -2,8 +2,10 @@
 
 mod bench_cmd;
 mod cases;
+mod latency_cmd;
 mod launch_cmd;
 mod plot_cmd;
+mod processes;
 mod sim_cmd;
 mod verify_cmd;
 
@@ -29,6 +31,8 @@ enum Command {
     Verify,
     /// Run the five-node ROS 2 suite on a parameter file and print the summary.
     Launch(launch_cmd::LaunchArgs),
+    /// Measure the loop's latency over DDS: encoder sample to the valve drive it causes.
+    Latency(latency_cmd::LatencyArgs),
     /// Render a run directory's figures (PNG) from its channels.csv.
     Plot(plot_cmd::PlotArgs),
 }
@@ -41,6 +45,7 @@ fn main() -> ExitCode {
         Command::Bench(args) => bench_cmd::run(&args),
         Command::Verify => verify_cmd::run(),
         Command::Launch(args) => launch_cmd::run(&args),
+        Command::Latency(args) => latency_cmd::run(&args),
         Command::Plot(args) => plot_cmd::run(&args),
     };
     match result {

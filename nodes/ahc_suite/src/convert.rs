@@ -24,6 +24,25 @@ impl Sequence {
     }
 }
 
+/// Counts the messages missing from a stream by their sequence numbers.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Gaps {
+    last: Option<u64>,
+    /// Messages skipped so far.
+    pub missing: u64,
+    pub received: u64,
+}
+
+impl Gaps {
+    pub fn add(&mut self, seq: u64) {
+        if let Some(last) = self.last {
+            self.missing += seq.saturating_sub(last + 1);
+        }
+        self.last = Some(seq.max(self.last.unwrap_or(0)));
+        self.received += 1;
+    }
+}
+
 pub fn heave_state(h: &HeaveSample, valid: bool, source: u8, header: Header, seq: u64) -> HeaveState {
     HeaveState {
         header,
@@ -170,6 +189,15 @@ pub fn electrical_signal(
 mod tests {
     use super::*;
     use ahc_core::control::{DriverParams, ValveDriver};
+
+    #[test]
+    fn gaps_count_skipped_sequence_numbers() {
+        let mut g = Gaps::default();
+        for s in [0, 1, 2, 5, 6, 9] {
+            g.add(s);
+        }
+        assert_eq!((g.missing, g.received), (4, 6));
+    }
 
     #[test]
     fn a_drive_message_carries_the_signal_the_driver_chose() {

@@ -2,15 +2,20 @@
 //! sample to receiving the valve drive that resulted (the regulator stamps
 //! its command with the encoder sample's time, the driver passes it on).
 
+use ahc_suite::convert::Gaps;
 use std::io::Write;
 
 #[derive(Debug, Default)]
 pub struct Latency {
     /// Microseconds.
     samples: Vec<f64>,
+    /// Encoder samples published, and the valve drives' sequence.
+    pub published: u64,
+    pub drives: Gaps,
 }
 
-/// `AHC_LATENCY_FILE`: where to write the samples (one per line, us) at exit.
+/// `AHC_LATENCY_FILE`: where to write the counts (`# name value` lines) and
+/// the samples (one per line, us) at exit.
 const FILE_ENV: &str = "AHC_LATENCY_FILE";
 
 impl Latency {
@@ -28,7 +33,16 @@ impl Latency {
         let mut s = self.samples.clone();
         s.sort_by(f64::total_cmp);
         let q = |p: f64| s[((s.len() - 1) as f64 * p).round() as usize];
-        format!("median {:.0} us, p99 {:.0} us, max {:.0} us over {} samples", q(0.5), q(0.99), q(1.0), s.len())
+        format!(
+            "median {:.0} us, p99 {:.0} us, max {:.0} us over {} samples; {} encoder samples published, {} drives received, {} drives missing",
+            q(0.5),
+            q(0.99),
+            q(1.0),
+            s.len(),
+            self.published,
+            self.drives.received,
+            self.drives.missing
+        )
     }
 
     pub fn write_if_asked(&self) -> std::io::Result<()> {
@@ -36,6 +50,9 @@ impl Latency {
             return Ok(());
         };
         let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
+        writeln!(f, "# encoder_published {}", self.published)?;
+        writeln!(f, "# drives_received {}", self.drives.received)?;
+        writeln!(f, "# drive_seq_gaps {}", self.drives.missing)?;
         for v in &self.samples {
             writeln!(f, "{v:.1}")?;
         }

@@ -103,6 +103,7 @@ fn simulate(shell: shell::Shell, stop: &AtomicBool) -> Result<(), String> {
         for r in drives.drain() {
             // Taken from DDS by the subscription's own task, not at this tick.
             latency.add(r.received.secs_since(r.msg.header.stamp));
+            latency.drives.add(r.msg.seq);
             signal = convert::electrical_signal(
                 &r.msg,
                 cfg.valve.kind,
@@ -149,6 +150,7 @@ fn simulate(shell: shell::Shell, stop: &AtomicBool) -> Result<(), String> {
         for e in published.into_iter().filter_map(Result::err) {
             ros_error!(node.logger(), "{e}");
         }
+        latency.published += 1;
         if tick % truth_every == 0 {
             let t = plant.truth();
             let (deviation, applied) = match cfg.heave.application {

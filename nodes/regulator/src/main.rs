@@ -58,6 +58,7 @@ async fn run() -> Result<(), String> {
     let mut last_status = f64::NEG_INFINITY;
     let mut last_mode = None;
     let (mut seq_cmd, mut seq_status) = (Sequence::default(), Sequence::default());
+    let mut encoder_gaps = convert::Gaps::default();
     ros_info!(
         node.logger(),
         "regulator up: {:?} feedforward, kp {} /m, ti {} s",
@@ -77,6 +78,7 @@ async fn run() -> Result<(), String> {
                     last_pressures = Some(p.msg);
                 }
                 let e = &sample.msg;
+                encoder_gaps.add(e.seq);
                 let t = e.header.stamp.as_secs_f64();
                 let dt = last_stamp.map_or(1e-3, |l| (t - l).clamp(1e-5, MAX_DT));
                 last_stamp = Some(t);
@@ -127,6 +129,12 @@ async fn run() -> Result<(), String> {
             _ = &mut shutdown => break,
         }
     }
-    ros_info!(node.logger(), "stopped after {} commands", seq_cmd.next());
+    ros_info!(
+        node.logger(),
+        "stopped after {} commands; encoder samples received {}, missing {}",
+        seq_cmd.next(),
+        encoder_gaps.received,
+        encoder_gaps.missing
+    );
     Ok(())
 }

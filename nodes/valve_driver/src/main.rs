@@ -31,6 +31,7 @@ async fn run() -> Result<(), String> {
     watchdog.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
     let mut params = node.param_updates();
     let mut seq = Sequence::default();
+    let mut command_gaps = convert::Gaps::default();
     let mut last_fault = None;
     let mut send = |out: &DriveOutput, stamp: Time, last_fault: &mut Option<DriveFault>| {
         if *last_fault != Some(out.fault) {
@@ -52,6 +53,7 @@ async fn run() -> Result<(), String> {
     loop {
         tokio::select! {
             Some(c) = commands.recv() => {
+                command_gaps.add(c.msg.seq);
                 let now = secs(node);
                 driver.command(now, c.msg.demand);
                 // Passed on with the command's stamp (the encoder sample it answers).
@@ -80,7 +82,12 @@ async fn run() -> Result<(), String> {
     // Leave the valve at neutral.
     driver.emergency_stop(true);
     send(&driver.output(secs(node)), node.now(), &mut last_fault);
-    ros_info!(node.logger(), "stopped; valve disabled");
+    ros_info!(
+        node.logger(),
+        "stopped; valve disabled; valve commands received {}, missing {}",
+        command_gaps.received,
+        command_gaps.missing
+    );
     Ok(())
 }
 
