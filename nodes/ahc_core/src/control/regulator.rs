@@ -272,6 +272,15 @@ pub struct RegulatorOutput {
     pub heave_valid: bool,
 }
 
+/// The heave as the regulator uses it: position, rate and acceleration now,
+/// and the rate its feedforward acts on.
+struct HeaveMotion {
+    z: f64,
+    rate: f64,
+    accel: f64,
+    ffw_rate: f64,
+}
+
 #[derive(Debug, Clone)]
 pub struct Regulator {
     p: RegulatorParams,
@@ -363,11 +372,11 @@ impl Regulator {
 
         let (setpoint, ffw, v_ref, mode) = match heave {
             Some(h) => {
-                let (z, rate, accel) = self.heave_motion(t, dt, &h);
+                let HeaveMotion { z, rate, accel, ffw_rate } = self.heave_motion(t, dt, &h);
                 if let Some(held) = self.held_setpoint.take() {
                     self.offset = held + z;
                 }
-                let v_req = -rate;
+                let v_req = -ffw_rate;
                 let a_req = -accel;
                 let vel = match self.p.strategy {
                     Strategy::ConstantFfw => self.p.ffw_gain * v_req,
@@ -382,7 +391,7 @@ impl Regulator {
                 let ffw = vel.clamp(-lim_v, lim_v) + (self.p.acc_ffw_gain * a_req).clamp(-lim_a, lim_a);
                 let setpoint = self.offset - z;
                 self.last_setpoint = Some(setpoint);
-                (setpoint, ffw, v_req, Mode::Ahc)
+                (setpoint, ffw, -rate, Mode::Ahc)
             }
             None => {
                 let held = *self.held_setpoint.get_or_insert(self.last_setpoint.unwrap_or(hook));
@@ -404,7 +413,7 @@ impl Regulator {
     }
 
     /// Heave position, rate and acceleration as the strategy uses them.
-    fn heave_motion(&mut self, t: f64, dt: f64, h: &HeaveInput) -> (f64, f64, f64) {
+    fn heave_motion(&mut self, t: f64, dt: f64, h: &HeaveInput) -> HeaveMotion {
         let (f_rate, f_accel) = self.true_heave.update(t, h.z, dt);
         let measured = self.p.heave_rate_source == HeaveRateSource::Measured || self.p.strategy == Strategy::Enhanced;
         let (rate, accel) = match (measured, h.rate) {
@@ -412,10 +421,128 @@ impl Regulator {
             _ => (f_rate, f_accel),
         };
         if self.p.strategy == Strategy::Enhanced {
-            let lt = self.p.lead_time + (t - h.stamp);
-            (h.z + rate * lt + 0.5 * accel * lt * lt, rate + accel * lt, accel)
+            // The sample's age brings the heave to now; the lead time moves
+            // only the feedforward ahead, to meet the valve and lines' lag.
+            let age = (t - h.stamp).max(0.0);
+            let lead = age + self.p.lead_time;
+            HeaveMotion {
+                z: h.z + rate * age + 0.5 * accel * age * age,
+                rate: rate + accel * age,
+                accel,
+                ffw_rate: rate + accel * lead,
+            }
         } else {
-            (h.z, rate, accel)
+            HeaveMotion { z: h.z, rate, accel, ffw_rate: rate }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Config;
+    use crate::control::regulator_for;
+
+    fn regulator(edit: impl FnOnce(&mut RegulatorParams)) -> Regulator {
+        let mut cfg = Config::default();
+        edit(&mut cfg.regulator);
+        regulator_for(&cfg, None).unwrap()
+    }
+
+    fn input(z: f64, rate: f64, stamp: f64, valid: bool) -> RegulatorInput {
+        RegulatorInput {
+            heave: Some(HeaveInput { z, rate: Some(rate), accel: Some(0.0), valid, stamp }),
+            p_supply: 260e5,
+            p_a: 150e5,
+            p_b: 100e5,
+            motor_angle: 0.0,
+            motor_speed: 0.0,
+        }
+    }
+
+    #[test]
+    fn constant_feedforward_is_gain_times_the_required_hook_speed() {
+        let mut r = regulator(|p| {
+            p.heave_rate_source = HeaveRateSource::Measured;
+            p.linearize = false;
+            p.kp = 0.0;
+        });
+        let out = r.update(0.0, 1e-3, &input(0.0, -0.5, 0.0, true));
+        // Heave falling at 0.5 m/s: the hook must rise at 0.5 m/s.
+        assert!((out.ffw - 0.6 * 0.5).abs() < 1e-12 && out.demand == out.ffw, "{out:?}");
+        assert_eq!(out.mode, Mode::Ahc);
+    }
+
+    #[test]
+    fn hoist_and_lower_gains_apply_by_direction() {
+        let mut r = regulator(|p| {
+            p.strategy = Strategy::HoistLowerFfw;
+            p.ffw_gain_hoist = 0.7;
+            p.ffw_gain_lower = 0.5;
+            p.heave_rate_source = HeaveRateSource::Measured;
+            p.linearize = false;
+            p.kp = 0.0;
+        });
+        assert!((r.update(0.0, 1e-3, &input(0.0, -1.0, 0.0, true)).ffw - 0.7).abs() < 1e-12);
+        assert!((r.update(1e-3, 1e-3, &input(0.0, 1.0, 1e-3, true)).ffw + 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn stale_or_invalid_heave_holds_the_hook_and_resumes_without_a_jump() {
+        let mut r = regulator(|p| p.heave_rate_source = HeaveRateSource::Measured);
+        let ahc = r.update(0.0, 1e-3, &input(0.3, 0.0, 0.0, true));
+        assert_eq!(ahc.setpoint, -0.3);
+        // Invalid heave: feedback only, setpoint kept.
+        let hold = r.update(0.001, 1e-3, &input(0.5, 1.0, 0.001, false));
+        assert_eq!((hold.mode, hold.ffw, hold.setpoint), (Mode::Hold, 0.0, -0.3));
+        // Stale heave (older than heave_timeout 0.2 s): the same.
+        let stale = r.update(0.5, 1e-3, &input(0.5, 1.0, 0.2, true));
+        assert_eq!((stale.mode, stale.setpoint), (Mode::Hold, -0.3));
+        // Back: the reference continues from where it was held.
+        let back = r.update(0.6, 1e-3, &input(0.9, 0.0, 0.6, true));
+        assert_eq!(back.mode, Mode::Ahc);
+        assert!((back.setpoint + 0.3).abs() < 1e-12, "{back:?}");
+        let later = r.update(0.7, 1e-3, &input(1.0, 0.0, 0.7, true));
+        assert!((later.setpoint + 0.4).abs() < 1e-12, "follows the heave's change: {later:?}");
+    }
+
+    #[test]
+    fn pi_acts_on_hook_position_and_output_is_limited() {
+        let mut r = regulator(|p| {
+            p.heave_rate_source = HeaveRateSource::Measured;
+            p.linearize = false;
+            p.ti = 0.0;
+        });
+        let mut i = input(0.0, 0.0, 0.0, true);
+        // Hook 10 mm below its reference: kp 1 /m gives 0.01 of command.
+        i.motor_angle = -0.01 / Config::default().travel_per_rad();
+        let out = r.update(0.0, 1e-3, &i);
+        assert!((out.fb - 0.01).abs() < 1e-9 && (out.deviation - 0.01).abs() < 1e-9, "{out:?}");
+        i.motor_angle = -10.0 / Config::default().travel_per_rad();
+        assert_eq!(r.update(1e-3, 1e-3, &i).demand, 1.0, "limited to full command");
+    }
+
+    #[test]
+    fn linearisation_turns_a_flow_demand_into_the_catalogue_spool_position() {
+        let mut r = regulator(|p| {
+            p.heave_rate_source = HeaveRateSource::Measured;
+            p.kp = 0.0;
+        });
+        // Demand 0.6 * 0.8 = 0.48 of full flow: spool 0.4 + 0.1 (0.48 - 0.3718) / (0.4872 - 0.3718).
+        let out = r.update(0.0, 1e-3, &input(0.0, -0.8, 0.0, true));
+        assert!((out.demand - (0.4 + 0.1 * (0.48 - 0.3718) / (0.4872 - 0.3718))).abs() < 1e-9, "{out:?}");
+    }
+
+    #[test]
+    fn open_loop_plays_its_profile() {
+        let mut r = regulator(|p| {
+            p.strategy = Strategy::OpenLoop;
+            p.open_loop_profile = OpenLoopKind::Step;
+            p.open_loop_step_time = 1.0;
+            p.open_loop_step_command = -0.4;
+        });
+        assert_eq!(r.update(0.5, 1e-3, &input(0.0, 1.0, 0.5, true)).demand, 0.0);
+        let out = r.update(1.5, 1e-3, &input(0.0, 1.0, 1.5, true));
+        assert_eq!((out.demand, out.mode), (-0.4, Mode::OpenLoop));
     }
 }
