@@ -79,6 +79,11 @@ fn simulate(shell: shell::Shell, stop: &AtomicBool) -> Result<(), String> {
     let clock = if sim_time { Some(node.clock_publisher().map_err(err)?) } else { None };
 
     let mut plant = Plant::new(cfg).map_err(|e| e.to_string())?;
+    // One sea for the suite: the heave source counts from sim.start_time
+    // (wall clock); in sim time the sea starts with the plant's clock.
+    if cfg.sim.start_time > 0.0 && !sim_time {
+        plant.set_sea_offset(node.now().as_secs_f64() - cfg.sim.start_time);
+    }
     let dt = 1.0 / cfg.plant.sensor_rate;
     let truth_every = (cfg.plant.sensor_rate / cfg.plant.truth_rate).round().max(1.0) as u64;
     let travel = cfg.travel_per_rad();

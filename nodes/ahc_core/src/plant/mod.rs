@@ -61,6 +61,8 @@ pub struct Plant {
     solver: Rosenbrock<N>,
     /// The vessel's heave (vessel application only) and its last sample.
     vessel: Option<(Heave, HeaveSample)>,
+    /// The sea's time at the plant's t = 0, s.
+    sea_offset: f64,
     rest_z: f64,
     /// The model's outputs at the current state, kept up to date.
     outputs: WinchOutputs,
@@ -107,6 +109,7 @@ impl Plant {
             t: 0.0,
             solver,
             vessel,
+            sea_offset: 0.0,
             outputs: WinchOutputs::default(),
         };
         plant.refresh();
@@ -141,6 +144,15 @@ impl Plant {
         self.outputs = self.solver.prime_with(t, x, |lin| winch.linearize_with_outputs(t, &x, lin));
     }
 
+    /// Puts the vessel's sea `offset` seconds ahead of the plant's own time,
+    /// so that a plant started later than the heave source sees the same sea.
+    pub fn set_sea_offset(&mut self, offset: f64) {
+        self.sea_offset = offset;
+        if let Some((heave, last)) = &mut self.vessel {
+            *last = heave.sample(self.t + offset);
+        }
+    }
+
     /// Holds the valve's electrical input until the next write.
     pub fn write(&mut self, signal: &ElectricalSignal) {
         self.spool_reference = self.winch.valve.reference(signal);
@@ -158,7 +170,7 @@ impl Plant {
     /// Integrates over `dt` with the inputs held.
     pub fn advance(&mut self, dt: f64) -> Result<(), StepError> {
         if let Some((heave, start)) = &mut self.vessel {
-            let end = heave.sample(self.t + dt);
+            let end = heave.sample(self.t + self.sea_offset + dt);
             self.winch.heave = Some(HeaveSegment::new(self.t, dt, *start, end));
             *start = end;
         }
@@ -216,5 +228,23 @@ impl Plant {
     pub fn set_solver(&mut self, tolerance: Tolerance<N>, max_step: f64) {
         self.solver = Rosenbrock::new(tolerance, max_step);
         self.refresh();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::heave::{HeaveKind, RampedSine};
+
+    #[test]
+    fn the_sea_offset_shifts_the_vessel_heave_the_plant_sees() {
+        let mut cfg = Config::default();
+        cfg.heave.application = Application::Vessel;
+        cfg.heave.kind = HeaveKind::Sine;
+        let mut plant = Plant::new(&cfg).unwrap();
+        plant.set_sea_offset(12.5);
+        plant.advance(1e-3).unwrap();
+        let expected = RampedSine::new(1.0, 0.1, 1.0).sample(12.501).z;
+        assert!((plant.truth().outputs.heave - expected).abs() < 1e-9, "{} vs {expected}", plant.truth().outputs.heave);
     }
 }
