@@ -169,6 +169,13 @@ impl Plant {
 
     /// Integrates over `dt` with the inputs held.
     pub fn advance(&mut self, dt: f64) -> Result<(), StepError> {
+        self.begin_interval(dt);
+        self.solver.advance(&self.winch, self.t, &mut self.state, dt)?;
+        self.end_interval(dt)
+    }
+
+    /// The spool's and the vessel's motion over the next `dt`, as the model sees them.
+    fn begin_interval(&mut self, dt: f64) {
         if let Some((heave, start)) = &mut self.vessel {
             let end = heave.sample(self.t + self.sea_offset + dt);
             self.winch.heave = Some(HeaveSegment::new(self.t, dt, *start, end));
@@ -177,17 +184,27 @@ impl Plant {
         if self.spool_transitions.0 != dt {
             self.spool_transitions = (dt, self.winch.valve.spool.transitions([STAGE_OFFSET * dt, dt]));
         }
-        let spool =
+        self.winch.spool =
             self.winch.valve.spool.segment(self.spool, self.spool_reference, self.t, dt, &self.spool_transitions.1);
-        self.winch.spool = spool;
-        self.solver.advance(&self.winch, self.t, &mut self.state, dt)?;
+    }
+
+    fn end_interval(&mut self, dt: f64) -> Result<(), StepError> {
         self.t += dt;
-        self.spool = spool.at(self.t);
+        self.spool = self.winch.spool.at(self.t);
         if self.state.iter().any(|v| !v.is_finite()) {
             return Err(StepError::NonFinite { t: self.t, state: "plant state" });
         }
         self.refresh();
         Ok(())
+    }
+
+    /// `advance` with classical RK4 in `substeps` fixed steps instead of the
+    /// Rosenbrock solver: the independent reference of the accuracy tests.
+    #[cfg(test)]
+    fn advance_rk4(&mut self, dt: f64, substeps: usize) -> Result<(), StepError> {
+        self.begin_interval(dt);
+        crate::solver::rk4::advance(&self.winch, self.t, &mut self.state, dt, substeps);
+        self.end_interval(dt)
     }
 
     /// What the rig's sensors read now.
@@ -235,6 +252,30 @@ impl Plant {
 mod tests {
     use super::*;
     use crate::heave::{HeaveKind, RampedSine};
+
+    /// Open loop through motor reversals (the stiff tanh switches): the
+    /// default solver against RK4 at 0.5 us, an independent method.
+    #[test]
+    fn rosenbrock_agrees_with_fine_rk4_through_motor_reversals() {
+        let cfg = Config::default();
+        let mut fast = Plant::new(&cfg).unwrap();
+        let mut reference = fast.clone();
+        let (mut dp, mut dz): (f64, f64) = (0.0, 0.0);
+        for k in 0..1500 {
+            let u = 0.3 * (2.0 * std::f64::consts::PI * 1.0 * k as f64 * 1e-3).sin();
+            let signal = ElectricalSignal::D3fp { value: 10.0 * u, input: valve::CurrentLoop::Voltage };
+            fast.write(&signal);
+            reference.write(&signal);
+            fast.advance(1e-3).unwrap();
+            reference.advance_rk4(1e-3, 2000).unwrap();
+            let (a, b) = (fast.state(), reference.state());
+            dp = dp.max((a[idx::P_A] - b[idx::P_A]).abs()).max((a[idx::P_B] - b[idx::P_B]).abs());
+            dz = dz.max((a[idx::Z] - b[idx::Z]).abs());
+        }
+        println!("Rosenbrock vs RK4: pressure {:.5} bar, payload {:.6} mm", dp / 1e5, dz * 1e3);
+        assert!(fast.truth().motor_speed.abs() > 1.0, "the run must move the winch");
+        assert!(dp < 1e4 && dz < 1e-5, "pressure {:.4} bar, payload {:.5} mm from RK4", dp / 1e5, dz * 1e3);
+    }
 
     #[test]
     fn the_sea_offset_shifts_the_vessel_heave_the_plant_sees() {
