@@ -78,11 +78,17 @@ REQUIREMENTS=(
     "catkin_pkg==1.1.1"
     "numpy==2.4.6"
     "pytest==9.2.0"
+    # independent readers of the logger's MCAP (tests/python/test_logger_mcap.py)
+    "mcap==1.6.0"
+    "mcap-ros2-support==0.6.0"
+    "rosbags==0.11.9"
 )
 # Everything those pull in, pinned as constraints (pip freeze of the verified venv).
 CONSTRAINTS='
 action_msgs==2.3.0
 ament_cmake_test==2.7.3
+apsw==3.54.1.0
+backports.zstd==1.8.1
 builtin_interfaces==2.3.0
 catkin-pkg==1.1.1
 docutils==0.23.1
@@ -91,7 +97,10 @@ geometry_msgs==5.5.1
 iniconfig==2.3.1
 lark-parser==0.12.0
 lifecycle_msgs==2.3.0
+lz4==4.4.5
 nav_msgs==5.5.1
+mcap==1.6.0
+mcap-ros2-support==0.6.0
 numpy==2.4.6
 packaging==26.4
 pluggy==1.7.0
@@ -189,6 +198,7 @@ ros-tracetools==8.6.0
 ros-type-description-interfaces==2.3.0
 ros-unique-identifier-msgs==2.7.0
 ros-wheels-bootstrapper==0.1.2
+rosbags==0.11.9
 rosgraph_msgs==2.3.0
 rosidl_adapter==4.9.5
 rosidl_cmake==4.9.5
@@ -203,6 +213,7 @@ rosidl_typesupport_fastrtps_c==3.8.1
 rosidl_typesupport_fastrtps_cpp==3.8.1
 rosidl_typesupport_introspection_c==4.9.5
 rosidl_typesupport_introspection_cpp==4.9.5
+ruamel.yaml==0.19.1
 sensor_msgs==5.5.1
 service_msgs==2.3.0
 std_msgs==5.5.1
@@ -210,6 +221,7 @@ type_description_interfaces==2.3.0
 typing_extensions==4.16.0
 tzdata==2026.6
 unique_identifier_msgs==2.7.0
+zstandard==0.26.0
 '
 
 # ---- the stamp: what this environment was built from ----------------------------------------

@@ -132,7 +132,7 @@ pub fn run(args: &SimArgs) -> Result<ExitCode, String> {
     let start = Instant::now();
     let result = sim.run(cfg.sim.duration, |r| {
         if let Some(w) = csv.as_mut() {
-            if tick % every == 0 && write_error.is_none() {
+            if tick.is_multiple_of(every) && write_error.is_none() {
                 write_error = writeln!(w, "{}", r.csv_row()).err().map(|e| e.to_string());
             }
         }
@@ -141,7 +141,7 @@ pub fn run(args: &SimArgs) -> Result<ExitCode, String> {
                 write_error = o.record(r).err();
             }
         }
-        if tick % 1000 == 0 {
+        if tick.is_multiple_of(1000) {
             progress.tick(r.t);
         }
         tick += 1;

@@ -67,6 +67,14 @@ fn sim_out_writes_the_run_directory_and_plot_renders_it() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(String::from_utf8_lossy(&o.stdout).lines().count(), 5);
     assert!(elsewhere.join("motor.png").is_file());
+    // Two runs in one figure: a simulation against another (here: 200 kg).
+    let other = base.join("rig200");
+    let o =
+        ahc(&["sim", "params/load_cases/rig_200kg_heave1.yaml", "--duration", "30", "--out", other.to_str().unwrap()]);
+    assert!(o.status.success());
+    let o = ahc(&["plot", dir.to_str().unwrap(), "--compare", other.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(dir.join("plots_vs_rig200").join("pressures.png").is_file());
     let o = ahc(&["plot", base.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2), "a directory without channels.csv is refused");
     std::fs::remove_dir_all(&base).ok();

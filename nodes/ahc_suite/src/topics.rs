@@ -3,7 +3,8 @@
 //!
 //! QoS, as ROS 2 practice has it:
 //! - sensor streams (heave, pressures, encoder, spool, ground truth): best
-//!   effort, keep last (the newest sample matters; a late one is useless);
+//!   effort, keep last 200 (a late sample is useless to control, but the
+//!   logger records them all);
 //! - commands (valve command, valve drive): reliable, keep last 100;
 //! - status and the emergency stop: reliable, transient local, keep last 1,
 //!   so that a node or tool that joins late sees the current state.
@@ -22,8 +23,12 @@ pub struct Topic {
     pub publisher: &'static str,
 }
 
+/// Deep enough (200 ms at 1 kHz) that a writer stalled by the CPU still
+/// sends every sample afterwards: with 20, the logger found bursts of a few
+/// dozen lost samples under load. Consumers that want only the newest
+/// sample take it (the regulator does).
 fn sensor() -> QosProfile {
-    qos::sensor_data_depth(20)
+    qos::sensor_data_depth(200)
 }
 fn command() -> QosProfile {
     qos::command()

@@ -71,6 +71,8 @@ async fn run() -> Result<(), String> {
     loop {
         tokio::select! {
             Some(sample) = encoder.recv() => {
+                // After a stall, act on the newest sample only.
+                let sample = encoder.drain().pop().unwrap_or(sample);
                 if let Some(h) = heave.latest() {
                     last_heave = Some(h.msg);
                 }

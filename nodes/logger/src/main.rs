@@ -1,0 +1,155 @@
+//! `ahc-logger`: records every topic of the suite (and `logger.extra_topics`)
+//! into one run directory per run (see `ahc_runlog`): `run.mcap` that
+//! `ros2 bag play`, Foxglove and PlotJuggler open, `metadata.yaml`, the
+//! ServiceLab-style `channels.csv`, `summary.json` and `plots/`.
+//!
+//! Each topic has a raw DDS reader ([`raw_reader`]) whose samples a task
+//! forwards, stamped, to the writer thread ([`recording`]) over an unbounded
+//! channel: the DDS side never waits for the disk. SIGINT or SIGTERM stops
+//! the readers; the writer drains what was received, then closes every file.
+
+mod decode;
+mod plan;
+mod raw_reader;
+mod recording;
+
+use ahc_ros::ros2_client::ROSTime;
+use ahc_ros::{ros_error, ros_info, ros_warn};
+use ahc_runlog::layout::default_run_name;
+use ahc_runlog::RunDir;
+use ahc_suite::shell;
+use futures::StreamExt;
+use recording::{Captured, Recording};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::mpsc;
+
+fn main() -> ExitCode {
+    shell::main("ahc-logger", run)
+}
+
+fn nanos(ts: ahc_ros::ros2_client::dds::rustdds::Timestamp) -> Option<u64> {
+    ROSTime::try_from(ts).ok().map(|t| t.to_nanos()).and_then(|n| u64::try_from(n).ok())
+}
+
+async fn run() -> Result<(), String> {
+    let shell = shell::start("logger", &["logger."], &[])?;
+    let node = &shell.node;
+    let cfg = shell.config.clone();
+    let p = &cfg.logger;
+    let planned = plan::plan(p, &std::env::var("AMENT_PREFIX_PATH").unwrap_or_default())?;
+    let run_name =
+        if p.run_name.is_empty() { default_run_name(std::time::SystemTime::now()) } else { p.run_name.clone() };
+    let dir = RunDir::create(&PathBuf::from(&p.directory).join(run_name)).map_err(|e| e.to_string())?;
+    std::fs::write(dir.params(), ahc_core::params::to_param_file(&ahc_core::params::Configuration::to_params(&cfg)))
+        .map_err(|e| format!("{}: {e}", dir.params().display()))?;
+
+    let mut readers = Vec::with_capacity(planned.len());
+    for t in &planned {
+        readers.push(raw_reader::subscribe(node, &t.name, &t.type_name, &t.requested)?);
+    }
+    let full_names: Vec<String> = readers.iter().map(|(_, n)| n.clone()).collect();
+    let case =
+        std::env::args().skip_while(|a| a != "--params-file").nth(1).unwrap_or_else(|| "no parameter file".into());
+    let recording = Recording::start(dir.clone(), planned, full_names.clone(), &cfg, &case, node.logger().clone())?;
+
+    let (tx, rx) = mpsc::channel::<Captured>();
+    let (done_tx, done_rx) = tokio::sync::oneshot::channel();
+    let writer = std::thread::Builder::new()
+        .name("ahc-logger-writer".into())
+        .spawn(move || {
+            let r = recording.run(rx);
+            let _ = done_tx.send(());
+            r
+        })
+        .map_err(|e| format!("cannot start the writer thread: {e}"))?;
+
+    let mut tasks = Vec::with_capacity(readers.len());
+    for (topic, (reader, name)) in readers.into_iter().enumerate() {
+        let tx = tx.clone();
+        let logger = node.logger().clone();
+        tasks.push(tokio::spawn(async move {
+            let stream = reader.as_async_stream();
+            futures::pin_mut!(stream);
+            let mut errors = 0u64;
+            while let Some(r) = stream.next().await {
+                match r {
+                    Ok(dcc) => {
+                        let log_time = nanos(dcc.receive_instant).unwrap_or_else(wall_nanos);
+                        let publish_time = dcc.source_timestamp().and_then(nanos).unwrap_or(log_time);
+                        let c = Captured {
+                            topic,
+                            log_time,
+                            publish_time,
+                            writer: dcc.writer_guid.to_bytes(),
+                            dds_seq: i64::from(dcc.sequence_number),
+                            bytes: dcc.into_value().bytes,
+                        };
+                        if tx.send(c).is_err() {
+                            return;
+                        }
+                    }
+                    Err(e) => {
+                        errors += 1;
+                        if errors <= 5 {
+                            ros_warn!(logger, "{name}: a sample could not be taken ({e}); it is not recorded");
+                        }
+                    }
+                }
+            }
+        }));
+    }
+    drop(tx);
+    ros_info!(
+        node.logger(),
+        "recording {} topics into {} ({} chunks of {} KiB, flushed every {} s)",
+        full_names.len(),
+        dir.path().display(),
+        p.compression,
+        p.chunk_size / 1024,
+        p.flush_period
+    );
+
+    let shutdown = ahc_ros::shutdown_signal();
+    tokio::pin!(shutdown);
+    let writer_died = tokio::select! {
+        _ = &mut shutdown => false,
+        _ = done_rx => true,
+    };
+    // Stop taking samples; the writer drains the channel and closes the files.
+    for t in &tasks {
+        t.abort();
+    }
+    for t in tasks {
+        let _ = t.await;
+    }
+    let outcome = tokio::task::spawn_blocking(move || writer.join())
+        .await
+        .map_err(|e| format!("writer thread: {e}"))?
+        .map_err(|_| "the writer thread panicked".to_string())?;
+    match outcome {
+        Ok(o) => {
+            ros_info!(
+                node.logger(),
+                "stopped: {} messages ({} lost, {} not decodable), {:.1} MB of payload, in {}",
+                o.messages,
+                o.lost,
+                o.undecodable,
+                o.bytes as f64 / 1e6,
+                o.dir.path().display()
+            );
+            if writer_died {
+                return Err("the writer stopped before the logger was told to".into());
+            }
+            Ok(())
+        }
+        Err(e) => {
+            ros_error!(node.logger(), "recording failed: {e}");
+            Err(format!("recording into {} failed: {e}", dir.path().display()))
+        }
+    }
+}
+
+fn wall_nanos() -> u64 {
+    std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_nanos() as u64).unwrap_or(0)
+}

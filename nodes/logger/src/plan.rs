@@ -1,0 +1,98 @@
+//! What the logger records: the suite's topics (`ahc_suite::topics::ALL`) and
+//! the `logger.extra_topics`, each with its type, the QoS to subscribe with,
+//! and its `ros2msg` definition for the MCAP schema.
+//!
+//! QoS: reliability and durability as the publisher offers them (a reliable
+//! reader would not match a best-effort sensor stream; a transient-local
+//! reader gets the latched status a late logger missed), with a deep history
+//! (`logger.queue_depth`, 1 s at 1 kHz by default) so a short stall of the
+//! logger loses nothing.
+
+use ahc_core::log_params::LoggerParams;
+use ahc_ros::ros2_client::qos::{Durability, History, Reliability};
+use ahc_ros::QosProfile;
+use ahc_runlog::msg_defs::{ament_lookup, definition};
+use ahc_runlog::qos_profile::RecordedQos;
+use ahc_suite::topics;
+
+#[derive(Debug, Clone)]
+pub struct PlannedTopic {
+    /// As configured (relative names live in the node's namespace).
+    pub name: String,
+    pub type_name: String,
+    /// What the publisher offers (recorded for `ros2 bag play`).
+    pub offered: QosProfile,
+    /// What the logger subscribes with.
+    pub requested: QosProfile,
+    pub definition: String,
+}
+
+fn depth(q: &QosProfile) -> usize {
+    match q.history {
+        History::KeepLast { depth } => depth,
+        History::KeepAll => 1000,
+    }
+}
+
+/// The playback QoS of a publisher profile.
+pub fn recorded(q: &QosProfile) -> RecordedQos {
+    RecordedQos {
+        reliable: matches!(q.reliability, Reliability::Reliable { .. }),
+        transient_local: q.durability == Durability::TransientLocal,
+        depth: depth(q),
+    }
+}
+
+/// Every topic to record, or the first one whose definition is missing or
+/// whose entry is malformed.
+pub fn plan(params: &LoggerParams, ament_prefix_path: &str) -> Result<Vec<PlannedTopic>, String> {
+    let lookup = |t: &str| ament_lookup(ament_prefix_path, t);
+    let mut out = Vec::new();
+    let mut add = |name: &str, type_name: &str, offered: QosProfile| -> Result<(), String> {
+        let requested = offered.clone().history(History::KeepLast { depth: params.queue_depth as usize });
+        let definition = definition(type_name, &lookup).map_err(|e| format!("{name}: {e}"))?;
+        out.push(PlannedTopic { name: name.into(), type_name: type_name.into(), offered, requested, definition });
+        Ok(())
+    };
+    for t in topics::ALL {
+        add(t.name, t.type_name, (t.qos)())?;
+    }
+    for entry in &params.extra_topics {
+        let (name, ty) =
+            entry.split_once(':').ok_or_else(|| format!("logger.extra_topics: `{entry}` is not name:type"))?;
+        // An extra topic's publisher is unknown: best effort matches every publisher.
+        add(name, ty, ahc_ros::qos::sensor_data_depth(params.queue_depth as usize))?;
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_suite_is_planned_with_matching_qos_and_deep_queues() {
+        let p = plan(&LoggerParams::default(), "").unwrap();
+        assert_eq!(p.len(), topics::ALL.len());
+        let heave = p.iter().find(|t| t.name == "heave").unwrap();
+        assert_eq!(heave.requested.reliability, Reliability::BestEffort);
+        assert_eq!(depth(&heave.requested), 1000);
+        let status = p.iter().find(|t| t.name == "regulator/status").unwrap();
+        assert!(recorded(&status.offered).reliable && recorded(&status.offered).transient_local);
+        assert_eq!(status.requested.durability, Durability::TransientLocal);
+        assert!(p.iter().find(|t| t.name == "estop").unwrap().definition.contains("bool data"));
+    }
+
+    #[test]
+    fn extra_topics_need_a_definition() {
+        let params = LoggerParams { extra_topics: vec!["/chatter:std_msgs/msg/String".into()], ..Default::default() };
+        let e = plan(&params, "/nonexistent").unwrap_err();
+        assert!(e.contains("/chatter") && e.contains("std_msgs/String"), "{e}");
+        let dir = std::env::temp_dir().join(format!("ahc-logger-plan-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("share/std_msgs/msg")).unwrap();
+        std::fs::write(dir.join("share/std_msgs/msg/String.msg"), "string data\n").unwrap();
+        let p = plan(&params, dir.to_str().unwrap()).unwrap();
+        assert_eq!(p.last().unwrap().definition, "string data\n");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
