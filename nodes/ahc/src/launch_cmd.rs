@@ -28,6 +28,9 @@ pub struct LaunchArgs {
     pub out: Option<PathBuf>,
 }
 
+/// The logger's run directory inside the launch's.
+const RECORDING: &str = "recording";
+
 /// How long the plant may take to come up and publish, s.
 const START_TIMEOUT: f64 = 30.0;
 
@@ -73,6 +76,7 @@ pub fn run(args: &LaunchArgs) -> Result<ExitCode, String> {
         let mut node_args = extra.clone();
         if name == "logger" {
             node_args.extend(["-p".to_string(), format!("logger.directory:={}", out.display())]);
+            node_args.extend(["-p".to_string(), format!("logger.run_name:={RECORDING}")]);
         }
         match processes::start(name, &node_args, &out.join("logs").join(format!("{name}.log")), &[]) {
             Ok(r) => running.push(r),
@@ -94,7 +98,7 @@ pub fn run(args: &LaunchArgs) -> Result<ExitCode, String> {
     for (name, status) in &stopped {
         println!("  node {name:<13} {status}");
     }
-    println!("  run directory            {}", out.display());
+    println!("  run directory            {} (recording in {RECORDING}/, node logs in logs/)", out.display());
     Ok(if stopped.iter().all(|(_, s)| s == "stopped cleanly") { ExitCode::SUCCESS } else { ExitCode::FAILURE })
 }
 
