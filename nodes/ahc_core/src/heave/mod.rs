@@ -3,19 +3,30 @@
 //! (`vessel`) or only in the regulator with the sheave fixed, as on the rig
 //! (`rig`, section 8.3: "the heave motion amplitude set to zero" in the plant).
 
+pub mod estimator;
 mod harmonics;
 mod jonswap;
+pub mod kalman;
+pub mod mru;
+pub mod predictor;
 mod ramp;
 mod segment;
+mod simulated_mru;
 mod sine;
 mod source;
+pub mod vessel;
 
+pub use estimator::{EstimatorKind, EstimatorParams, RateEstimator};
 pub use harmonics::Harmonics;
 pub use jonswap::{jonswap_spectrum, IrregularSea};
+pub use kalman::{HeaveKalman, KalmanParams};
+pub use predictor::{HeavePredictor, PredictionKind, PredictionParams};
 pub use ramp::Ramp;
 pub use segment::HeaveSegment;
+pub use simulated_mru::SimulatedMru;
 pub use sine::RampedSine;
-pub use source::{MruParams, MruSource};
+pub use source::{MruParams, MruSource, Pacing};
+pub use vessel::{LeverArm, RaoParams, VesselMotion, VesselSample};
 
 use crate::params::{check, ParamError};
 use serde::{Deserialize, Serialize};
