@@ -14,7 +14,9 @@
 //!   in `ahc_msgs::Time`, the type message headers carry ([`TimeExt`] adds conversions);
 //! - QoS profiles with explicit depths ([`qos`]);
 //! - typed publishers and subscriptions with receive stamps ([`Publisher`],
-//!   [`Subscription`]).
+//!   [`Subscription`]);
+//! - the ROS graph: node names, topics with types and endpoints, services
+//!   ([`Node::graph`], [`Node::wait_for_graph`], [`graph`]).
 //!
 //! A node shell:
 //! ```no_run
@@ -38,6 +40,7 @@
 
 pub mod args;
 pub mod env;
+pub mod graph;
 pub mod log;
 pub mod msg;
 pub mod names;
@@ -48,6 +51,7 @@ pub mod time;
 
 pub use args::{ArgsError, ParamOverride, RemapFrom, RemapRule, RemapScope, RosArgs};
 pub use env::{DdsEnv, DiscoveryRange, EnvError};
+pub use graph::{Endpoint, GraphNode, GraphSnapshot, ServiceInfo, TopicInfo};
 pub use log::{LogLevel, Logger};
 pub use msg::{Header, Message};
 pub use names::{NameError, NameResolver};

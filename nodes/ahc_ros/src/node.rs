@@ -16,6 +16,7 @@
 
 use crate::args::RosArgs;
 use crate::env::{DdsEnv, DiscoveryRange};
+use crate::graph::{self, GraphNode, GraphSnapshot, RosGraph, Side};
 use crate::log::{install_external_lib_logger, Logger};
 use crate::msg::{message_type_name, ClockMsg, Message};
 use crate::names::NameResolver;
@@ -24,7 +25,9 @@ use crate::time::{from_ros_time, to_ros2, Clock, Time, TimeExt};
 use crate::{qos, Error};
 use ahc_core::params::{ParamMap, ParamValue};
 use futures::{pin_mut, FutureExt, StreamExt};
-use ros2_client::dds::rustdds::{self, DomainParticipantBuilder, DomainParticipantStatusEvent, StatusEvented, GUID};
+use ros2_client::dds::rustdds::{
+    self, DomainParticipantBuilder, DomainParticipantStatusEvent, QosPolicies, StatusEvented, GUID,
+};
 use ros2_client::parameters::raw;
 use ros2_client::qos::{History, QosProfile};
 use ros2_client::rcl_interfaces as rcl;
@@ -206,10 +209,12 @@ impl NodeBuilder {
             )
             .map_err(|e| ros_err(format!("node {fqn}"), e))?;
 
+        let mut own_endpoints = Vec::new();
         if ros.rosout_logs {
             let p = ros_node
                 .create_publisher(&context.get_rosout_topic(), Some(qos::rosout()))
                 .map_err(|e| ros_err("/rosout publisher", e))?;
+            own_endpoints.push((p.guid(), "/rosout", "rcl_interfaces/msg/Log", QosPolicies::from(qos::rosout())));
             logger.set_rosout(p);
         }
         for w in &warnings {
@@ -230,6 +235,12 @@ impl NodeBuilder {
                 Some(qos::parameter_events()),
             )
             .map_err(|e| ros_err("/parameter_events publisher", e))?;
+        own_endpoints.push((
+            events.guid(),
+            "/parameter_events",
+            "rcl_interfaces/msg/ParameterEvent",
+            QosPolicies::from(qos::parameter_events()),
+        ));
         let initial_view = table.node_view(table.values());
         let initial_values = table.values().clone();
         let params = Arc::new(ParamShared {
@@ -245,14 +256,26 @@ impl NodeBuilder {
         let servers = ParamServers::create(&mut ros_node, &fqn)?;
         let clock_topic = names.resolve_topic("/clock")?;
         let graph = Arc::new(Graph::new());
+        for (guid, topic, ty, q) in &own_endpoints {
+            graph.ros.add_local(*guid, topic, ty, Side::Publisher, q);
+        }
         let ros_node = Arc::new(Mutex::new(ros_node));
 
+        let announcer = Arc::new(graph::Announcer::new(&context));
         let tasks = vec![
             handle.spawn(watch_graph(context.domain_participant(), Arc::clone(&graph), logger.clone())).abort_handle(),
+            handle
+                .spawn(graph::follow_discovery_info(
+                    context.domain_participant(),
+                    Arc::clone(&graph.ros),
+                    logger.clone(),
+                ))
+                .abort_handle(),
             handle.spawn(serve_parameters(servers, Arc::clone(&params))).abort_handle(),
             handle
                 .spawn(follow_clock(Arc::clone(&ros_node), clock_topic, clock.clone(), logger.clone()))
                 .abort_handle(),
+            handle.spawn(graph::reannounce(Arc::downgrade(&announcer), logger.clone())).abort_handle(),
         ];
 
         params.publish_event(initial_values.iter().map(|(k, v)| (k.clone(), v.clone())).collect(), Vec::new());
@@ -264,7 +287,7 @@ impl NodeBuilder {
             initial_values.len()
         ));
 
-        Ok(Node { tasks, ros: ros_node, context, names, logger, clock, params, graph, env, handle, runtime })
+        Ok(Node { tasks, ros: ros_node, context, names, logger, clock, params, graph, env, handle, runtime, announcer })
     }
 }
 
@@ -281,6 +304,10 @@ pub struct Node {
     env: DdsEnv,
     handle: tokio::runtime::Handle,
     runtime: Option<tokio::runtime::Runtime>,
+    /// Re-announces the node on `ros_discovery_info` (see [`graph::Announcer`]);
+    /// dropped with the node, which ends its task.
+    #[allow(dead_code)]
+    announcer: Arc<graph::Announcer>,
 }
 
 impl Node {
@@ -387,6 +414,8 @@ impl Node {
     ) -> Result<Publisher<M>, Error> {
         let full = self.names.resolve_topic(topic)?;
         let ty = message_type_name(type_name).map_err(Error::Ros)?;
+        let ros_type = graph::ros_type_name(&ty.dds_msg_type());
+        let dds_qos = QosPolicies::from(&qos);
         let name = Name::parse(&full).map_err(|e| ros_err(&full, e))?;
         let inner = {
             let mut n = lock(&self.ros);
@@ -394,6 +423,7 @@ impl Node {
             n.create_publisher::<M>(&t, Some(qos)).map_err(|e| ros_err(format!("publisher on {full}"), e))?
         };
         self.graph.register(inner.guid(), &full);
+        self.graph.ros.add_local(inner.guid(), &full, &ros_type, Side::Publisher, &dds_qos);
         Ok(Publisher { inner, topic: full, graph: Arc::clone(&self.graph) })
     }
 
@@ -418,6 +448,8 @@ impl Node {
     {
         let full = self.names.resolve_topic(topic)?;
         let ty = message_type_name(type_name).map_err(Error::Ros)?;
+        let ros_type = graph::ros_type_name(&ty.dds_msg_type());
+        let dds_qos = QosPolicies::from(&qos);
         let name = Name::parse(&full).map_err(|e| ros_err(&full, e))?;
         let capacity = match qos.history {
             History::KeepLast { depth } => depth.max(1),
@@ -430,6 +462,7 @@ impl Node {
         };
         let guid = sub.guid();
         self.graph.register(guid, &full);
+        self.graph.ros.add_local(guid, &full, &ros_type, Side::Subscriber, &dds_qos);
         let queue = Arc::new(RecvQueue::new(capacity));
         let task = self
             .handle
@@ -450,6 +483,40 @@ impl Node {
 
     pub fn ros2_context(&self) -> &Context {
         &self.context
+    }
+
+    /// The ROS graph now: nodes, topics with types and endpoints, services
+    /// (see [`crate::graph`]). Discovery takes time: a node that has just
+    /// started sees little; use [`Node::wait_for_graph`].
+    pub fn graph(&self) -> GraphSnapshot {
+        let own = GraphNode { namespace: self.namespace().to_string(), name: self.name().to_string() };
+        self.graph.ros.snapshot(&self.context.domain_participant(), &own)
+    }
+
+    /// Waits until `predicate` holds for the graph, re-checking on each
+    /// discovery event and at least every 50 ms. `Ok` with the snapshot that
+    /// satisfied it; `Err` with the last one seen on timeout (to say what
+    /// was there).
+    pub async fn wait_for_graph(
+        &self,
+        mut predicate: impl FnMut(&GraphSnapshot) -> bool,
+        timeout: Duration,
+    ) -> Result<GraphSnapshot, GraphSnapshot> {
+        let deadline = tokio::time::Instant::now() + timeout;
+        let mut changes = self.graph.ros.changes();
+        loop {
+            changes.borrow_and_update();
+            let s = self.graph();
+            if predicate(&s) {
+                return Ok(s);
+            }
+            let now = tokio::time::Instant::now();
+            if now >= deadline {
+                return Err(s);
+            }
+            let wait = (deadline - now).min(Duration::from_millis(50));
+            let _ = tokio::time::timeout(wait, changes.changed()).await;
+        }
     }
 }
 
@@ -472,6 +539,12 @@ pub struct Publisher<M: Serialize> {
     inner: ros2_client::Publisher<M>,
     topic: String,
     graph: Arc<Graph>,
+}
+
+impl<M: Serialize> Drop for Publisher<M> {
+    fn drop(&mut self) {
+        self.graph.ros.remove_local(self.inner.guid());
+    }
 }
 
 impl<M: Serialize> Publisher<M> {
@@ -622,6 +695,7 @@ impl<M> Subscription<M> {
 impl<M> Drop for Subscription<M> {
     fn drop(&mut self) {
         self.task.abort();
+        self.graph.ros.remove_local(self.guid);
     }
 }
 
@@ -671,6 +745,8 @@ struct Graph {
     matched: Mutex<HashMap<GUID, HashSet<GUID>>>,
     topics: Mutex<HashMap<GUID, String>>,
     changes: watch::Sender<u64>,
+    /// Node names and own endpoints for [`Node::graph`].
+    ros: Arc<RosGraph>,
 }
 
 impl Graph {
@@ -679,6 +755,7 @@ impl Graph {
             matched: Mutex::new(HashMap::new()),
             topics: Mutex::new(HashMap::new()),
             changes: watch::Sender::new(0),
+            ros: Arc::new(RosGraph::new()),
         }
     }
 
@@ -728,6 +805,7 @@ async fn watch_graph(participant: rustdds::DomainParticipant, graph: Arc<Graph>,
     let stream = listener.as_async_status_stream();
     pin_mut!(stream);
     while let Some(event) = stream.next().await {
+        graph.ros.touch();
         match event {
             DomainParticipantStatusEvent::RemoteReaderMatched { local_writer, remote_reader } => {
                 graph.matched(local_writer, remote_reader)

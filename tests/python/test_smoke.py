@@ -1,0 +1,1016 @@
+"""Smoke test of the running suite from a stock ROS 2 client (rclpy, ROS 2 Kilted, Fast DDS).
+
+It proves that a ROS 2 user, not our own code, discovers the suite's nodes, decodes every
+message, reads and sets parameters and can feed the suite:
+
+1. `ahc launch` on a shipped load case (`AHC_SMOKE_CASE`, default rig_500kg_heave1: 500 kg,
+   heave 1 m / 0.1 Hz, 260 bar supply, 1 bar tank); from rclpy:
+   - all five nodes by name, every suite topic with its type and the node publishing it;
+   - every topic received and checked: rates within 20 % of the configured ones; PT1 near the
+     supply pressure, PT2 near the tank pressure; heave amplitude and period as configured;
+     after the ramp-up the payload deviation below 5 % of the heave amplitude; the spool in
+     -1..1; the regulator in AHC mode; the valve drive enabled;
+   - parameters through rclpy's parameter client: reads (`/ahc/plant` payload.mass, ...), a
+     refused set of a read-only one, a set of `/ahc/regulator` regulator.ffw_gain that takes
+     effect (the valve command's feedforward goes to 0 and comes back) and is announced on
+     /parameter_events;
+   - emergency stop from rclpy: the valve drive at neutral within 100 ms, then re-armed;
+   - scripts/ros_echo.py (the echo/hz helper) echoes a topic as YAML and measures a rate;
+   - SIGINT to `ahc launch`: every node stops cleanly and no process is left.
+2. `ahc launch ... --set mru.source=topic`: heave published from rclpy on /ahc/mru/input is
+   republished on /ahc/heave and the regulator follows it (AHC mode, set-point = -heave, the
+   hook after it); when it stops the regulator holds; then the same clean shutdown.
+
+Every ROS process runs on a random ROS_DOMAIN_ID in 100..229 with
+ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST. The suite runs in its own process group, killed
+whatever happens. The Rust binaries come from AHC_BIN_DIR, else $CARGO_TARGET_DIR/release,
+else target/release (scripts/test.sh builds them first).
+
+    .venv/bin/python -m pytest -v tests/python/test_smoke.py
+
+The checks name what they expected and what they saw (PYTEST_DONT_REWRITE: the messages, not
+pytest's dump of the expressions).
+"""
+
+import atexit
+import functools
+import itertools
+import json
+import math
+import os
+import random
+import signal
+import subprocess
+import sys
+import threading
+import time
+import types
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+CASE = REPO / "params" / "load_cases" / (os.environ.get("AHC_SMOKE_CASE", "rig_500kg_heave1") + ".yaml")
+DOMAIN = int(os.environ.get("AHC_SMOKE_DOMAIN", random.randint(100, 229)))
+
+
+def ros_env():
+    """The environment of every process this test starts (other test modules in the same pytest
+    process change os.environ; this one does not rely on it)."""
+    env = dict(os.environ)
+    env["ROS_DOMAIN_ID"] = str(DOMAIN)
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    for k in ("ROS_LOCALHOST_ONLY", "ROS_STATIC_PEERS", "_ROS_WHEELS_BOOTSTRAP_COMPLETE"):
+        env.pop(k, None)
+    return env
+
+
+try:
+    import rclpy
+    import rclpy.context
+    import yaml
+    from rclpy.executors import SingleThreadedExecutor
+    try:  # ships with Kilted's rclpy: a third of the CPU and a fraction of the lag at 1 kHz
+        from rclpy.experimental import EventsExecutor
+    except ImportError:  # pragma: no cover
+        EventsExecutor = SingleThreadedExecutor
+    from rclpy.parameter import Parameter, parameter_value_to_python
+    from rclpy.parameter_client import AsyncParameterClient
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+    from rcl_interfaces.msg import ParameterEvent
+    from std_msgs.msg import Bool
+    import ahc_msgs.msg as ahc
+except ImportError as e:  # pragma: no cover - environment problem, not a test result
+    pytest.fail("rclpy/ahc_msgs not importable (%s): run `bash scripts/setup_ros_env.sh` and use the "
+                "venv's python (.venv/bin/python -m pytest ...)" % e, pytrace=False)
+
+NODES = ["mru", "plant", "regulator", "valve_driver", "logger"]
+BINARIES = ["ahc", "ahc-mru", "ahc-plant", "ahc-regulator", "ahc-valve-driver", "ahc-logger"]
+
+# name, type, publisher node, QoS kind, the parameter that sets its rate (None: no rate)
+SENSOR, COMMAND, LATCHED = "sensor", "command", "latched"
+TOPICS = [
+    ("/ahc/heave", "ahc_msgs/msg/HeaveState", "mru", SENSOR, "mru.rate"),
+    ("/ahc/rig/pressures", "ahc_msgs/msg/RigPressures", "plant", SENSOR, "plant.sensor_rate"),
+    ("/ahc/rig/encoder", "ahc_msgs/msg/Encoder", "plant", SENSOR, "plant.sensor_rate"),
+    ("/ahc/rig/spool", "ahc_msgs/msg/SpoolFeedback", "plant", SENSOR, "plant.sensor_rate"),
+    ("/ahc/sim/truth", "ahc_msgs/msg/PayloadTruth", "plant", SENSOR, "plant.truth_rate"),
+    # One command per encoder sample, one drive per command.
+    ("/ahc/valve/command", "ahc_msgs/msg/ValveCommand", "regulator", COMMAND, "plant.sensor_rate"),
+    ("/ahc/valve/drive", "ahc_msgs/msg/ValveDrive", "valve_driver", COMMAND, "plant.sensor_rate"),
+    ("/ahc/regulator/status", "ahc_msgs/msg/RegulatorStatus", "regulator", LATCHED, "regulator.status_rate"),
+    ("/ahc/estop", "std_msgs/msg/Bool", None, LATCHED, None),  # subscribed by valve_driver
+]
+FAST = [t[0] for t in TOPICS if t[4] in ("plant.sensor_rate",)]
+MSG_CLASSES = {
+    "ahc_msgs/msg/HeaveState": ahc.HeaveState,
+    "ahc_msgs/msg/RigPressures": ahc.RigPressures,
+    "ahc_msgs/msg/Encoder": ahc.Encoder,
+    "ahc_msgs/msg/SpoolFeedback": ahc.SpoolFeedback,
+    "ahc_msgs/msg/PayloadTruth": ahc.PayloadTruth,
+    "ahc_msgs/msg/ValveCommand": ahc.ValveCommand,
+    "ahc_msgs/msg/ValveDrive": ahc.ValveDrive,
+    "ahc_msgs/msg/RegulatorStatus": ahc.RegulatorStatus,
+    "std_msgs/msg/Bool": Bool,
+}
+
+DISCOVERY_TIMEOUT = 30.0
+RATE_TOLERANCE = 0.20
+ESTOP_DEADLINE = 0.100
+# Seconds over which the rates are measured.
+RATE_WINDOW = 4.0
+
+
+def qos(kind, depth=200):
+    # Commands are read best effort: a reliable reader that falls behind (this Python process
+    # at 5 kHz) would hold the regulator's reliable send window. Latched: as published.
+    if kind == LATCHED:
+        return QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    return QoSProfile(depth=depth, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.BEST_EFFORT,
+                      durability=DurabilityPolicy.VOLATILE)
+
+
+def bin_dir():
+    if os.environ.get("AHC_BIN_DIR"):
+        d = Path(os.environ["AHC_BIN_DIR"])
+    elif os.environ.get("CARGO_TARGET_DIR"):
+        d = Path(os.environ["CARGO_TARGET_DIR"]) / "release"
+    else:
+        d = REPO / "target" / "release"
+    missing = [b for b in BINARIES if not (d / b).is_file()]
+    if missing:
+        pytest.fail("suite binaries missing in %s: %s (build them: cargo build --release --workspace; or set "
+                    "AHC_BIN_DIR)" % (d, ", ".join(missing)), pytrace=False)
+    return d
+
+
+@functools.lru_cache(maxsize=None)
+def case():
+    """The case's resolved parameters (`ahc params CASE`), and what the checks derive from them."""
+    out = subprocess.run([str(bin_dir() / "ahc"), "params", str(CASE)], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, "ahc params %s failed:\n%s" % (CASE, out.stderr)
+    tree = yaml.safe_load(out.stdout)["/**"]["ros__parameters"]
+    flat = {}
+
+    def walk(prefix, node):
+        for k, v in node.items():
+            if isinstance(v, dict):
+                walk(prefix + k + ".", v)
+            else:
+                flat[prefix + k] = v
+
+    walk("", tree)
+    c = types.SimpleNamespace(params=flat)
+    c.supply, c.tank = flat["hpu.supply_pressure"], flat["hpu.tank_pressure"]
+    c.mass, c.amplitude = flat["payload.mass"], flat["heave.amplitude"]
+    c.period = 1.0 / flat["heave.frequency"]
+    c.ramp = flat["heave.ramp_periods"] * c.period
+    # Suite time (s since launch) until which run 1 records before the data checks.
+    c.record_until = c.ramp + 1.6 * c.period
+    return c
+
+
+def load():
+    """For failures that timing can explain: the machine's load."""
+    one, five, _ = os.getloadavg()
+    return "load average %.1f (1 min), %.1f (5 min) on %d CPUs" % (one, five, os.cpu_count() or 0)
+
+
+def stamp(msg):
+    return msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+
+
+# ---------------------------------------------------------------------------------------------
+# The suite as a process group
+
+
+RUNNING = []  # suites not yet killed: killed at exit whatever ends the test run
+
+
+@atexit.register
+def _kill_running():
+    for suite in list(RUNNING):
+        suite.kill()
+
+
+if signal.getsignal(signal.SIGTERM) is signal.SIG_DFL:
+    # A CI timeout's SIGTERM: unwind as Ctrl-C does, so that the fixtures stop the suite.
+    def _on_sigterm(*_):
+        raise KeyboardInterrupt("SIGTERM")
+
+    signal.signal(signal.SIGTERM, _on_sigterm)
+
+
+class Suite:
+    """`ahc launch CASE` in its own session (process group), output in a file. Its --duration
+    bounds its life should this process be killed without cleaning up."""
+
+    def __init__(self, directory, sets=(), duration=150.0):
+        self.bin = bin_dir()
+        self.dir = Path(directory)
+        self.out = self.dir / "run"
+        self.log_path = self.dir / "launch.log"
+        cmd = [str(self.bin / "ahc"), "launch", str(CASE), "--duration", str(duration), "--out", str(self.out)]
+        for s in sets:
+            cmd += ["--set", s]
+        self.cmd = cmd
+        self.log = open(self.log_path, "w")
+        self.t0 = time.time()  # the launcher's sim.start_time is its wall time at start, within ms
+        self.proc = subprocess.Popen(cmd, cwd=REPO, env=ros_env(), stdin=subprocess.DEVNULL, stdout=self.log,
+                                     stderr=subprocess.STDOUT, start_new_session=True)
+        self.pgid = self.proc.pid
+        RUNNING.append(self)
+
+    def wait_up(self, timeout=DISCOVERY_TIMEOUT):
+        """Until every node has written its first log line (it writes it once its endpoints exist)."""
+        logs = [self.out / "logs" / ("%s.log" % n) for n in NODES]
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            assert self.proc.poll() is None, "ahc launch ended early (%s):\n%s" % (self.proc.returncode, self.tail())
+            if all(p.is_file() and p.stat().st_size > 0 for p in logs):
+                time.sleep(0.3)
+                return
+            time.sleep(0.05)
+        pytest.fail("the suite's nodes did not start within %.0f s: expected a line in each of %s\n%s"
+                    % (timeout, ", ".join(str(p) for p in logs), self.tail()), pytrace=False)
+
+    def suite_time(self):
+        return time.time() - self.t0
+
+    def wait_suite_time(self, t):
+        while self.suite_time() < t:
+            assert self.proc.poll() is None, "ahc launch ended early (%s):\n%s" % (self.proc.returncode, self.tail())
+            time.sleep(0.05)
+
+    def tail(self, lines=40):
+        out = []
+        try:
+            out.append("--- ahc launch output (%s):" % self.log_path)
+            out += self.log_path.read_text(errors="replace").splitlines()[-lines:]
+        except OSError:
+            pass
+        for log in sorted((self.out / "logs").glob("*.log")) if (self.out / "logs").is_dir() else []:
+            out.append("--- %s:" % log)
+            out += log.read_text(errors="replace").splitlines()[-12:]
+        return "\n".join(out)
+
+    def group_alive(self):
+        try:
+            os.killpg(self.pgid, 0)
+            return True
+        except ProcessLookupError:
+            return False
+        except PermissionError:
+            return True
+
+    def leftovers(self):
+        """Processes of this run still alive: in the process group, or started from our binary
+        directory with our ROS_DOMAIN_ID (in case one left the group)."""
+        found = []
+        me = os.getpid()
+        for p in Path("/proc").iterdir():
+            if not p.name.isdigit() or int(p.name) == me:
+                continue
+            try:
+                exe = os.readlink(p / "exe")
+                pgid = os.getpgid(int(p.name))
+                env = (p / "environ").read_bytes().split(b"\0")
+            except (OSError, ProcessLookupError):
+                continue
+            ours = pgid == self.pgid or (
+                Path(exe.replace(" (deleted)", "")).parent == self.bin
+                and ("ROS_DOMAIN_ID=%d" % DOMAIN).encode() in env)
+            if ours:
+                try:
+                    cmdline = (p / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
+                except OSError:
+                    cmdline = exe
+                found.append("%s %s" % (p.name, cmdline.strip()))
+        return found
+
+    def stop(self, timeout=30.0):
+        """SIGINT to the launcher (its Ctrl-C path); returns its exit code and output."""
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGINT)
+        try:
+            self.proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            pass
+        return self.proc.returncode, self.log_path.read_text(errors="replace")
+
+    def kill(self):
+        """Whatever state it is in: nothing of it survives."""
+        if self.group_alive():
+            try:
+                os.killpg(self.pgid, signal.SIGINT)
+            except ProcessLookupError:
+                pass
+            end = time.monotonic() + 10
+            while self.group_alive() and time.monotonic() < end:
+                time.sleep(0.1)
+            if self.group_alive():
+                try:
+                    os.killpg(self.pgid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
+        if self.proc.poll() is None:
+            self.proc.kill()
+            self.proc.wait()
+        for line in self.leftovers():  # should one have left the group
+            try:
+                os.kill(int(line.split()[0]), signal.SIGKILL)
+            except (ProcessLookupError, ValueError):
+                pass
+        self.log.close()
+        if self in RUNNING:
+            RUNNING.remove(self)
+
+
+# ---------------------------------------------------------------------------------------------
+# The rclpy side
+
+
+class Client:
+    """One rclpy node, spun by a background thread; subscriptions record (arrival, msg)."""
+
+    count = itertools.count(1)
+
+    def __init__(self):
+        self.context = rclpy.context.Context()
+        # Read when the context is created (the domain is passed explicitly).
+        os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+        for k in ("ROS_LOCALHOST_ONLY", "ROS_STATIC_PEERS"):
+            os.environ.pop(k, None)
+        rclpy.init(context=self.context, domain_id=DOMAIN)
+        self.node = rclpy.create_node("smoke_test_%d" % next(Client.count), namespace="/ahc_smoke", context=self.context)
+        self.executor = EventsExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.running = True
+        self.thread = threading.Thread(target=self._spin, daemon=True)
+        self.thread.start()
+        self.records = {}
+        self.subs = {}
+
+    def _spin(self):
+        while self.running:
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def in_executor(self, fn, what):
+        """Runs `fn` on the executor's thread: entities are created and destroyed there (the events
+        executor is not made for changes from another thread while it spins)."""
+        future = self.executor.create_task(fn)
+        end = time.monotonic() + 10.0
+        while not future.done():
+            if time.monotonic() > end:
+                pytest.fail("%s: the rclpy executor did not run it within 10 s" % what, pytrace=False)
+            time.sleep(0.001)
+        return future.result()
+
+    def record(self, topic, cls, profile):
+        buf = self.records[topic] = []
+
+        def on_msg(m, buf=buf):
+            buf.append((time.monotonic(), m))
+
+        self.subs[topic] = self.in_executor(lambda: self.node.create_subscription(cls, topic, on_msg, profile),
+                                            "subscribe %s" % topic)
+        return buf
+
+    def unrecord(self, topic):
+        sub = self.subs.pop(topic, None)
+        if sub is not None:
+            self.in_executor(lambda: self.node.destroy_subscription(sub), "unsubscribe %s" % topic)
+
+    def publisher(self, cls, topic, profile):
+        return self.in_executor(lambda: self.node.create_publisher(cls, topic, profile), "publisher on %s" % topic)
+
+    def destroy_publisher(self, pub):
+        self.in_executor(lambda: self.node.destroy_publisher(pub), "destroy a publisher")
+
+    def parameter_client(self, node_name):
+        return self.in_executor(lambda: AsyncParameterClient(self.node, node_name), "parameter client")
+
+    def wait(self, what, cond, timeout, seen=lambda: ""):
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            if cond():
+                return
+            time.sleep(0.02)
+        if cond():
+            return
+        pytest.fail("timed out after %.1f s waiting for %s; seen: %s" % (timeout, what, seen()), pytrace=False)
+
+    def call(self, future, what, timeout=10.0):
+        end = time.monotonic() + timeout
+        while not future.done():
+            if time.monotonic() > end:
+                pytest.fail("%s: no answer within %.0f s" % (what, timeout), pytrace=False)
+            time.sleep(0.01)
+        return future.result()
+
+    def close(self):
+        self.running = False
+        self.thread.join(timeout=5)
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+
+
+def graph_view(node):
+    """What rclpy sees: node names, and per topic its publishers/subscribers as (node, type)."""
+    nodes = sorted(("%s/%s" % (ns.rstrip("/"), n)) for n, ns in node.get_node_names_and_namespaces())
+    topics = {}
+    for name, _types in node.get_topic_names_and_types():
+        def ends(infos):
+            return sorted(("%s/%s" % (i.node_namespace.rstrip("/"), i.node_name), i.topic_type) for i in infos)
+        topics[name] = dict(pub=ends(node.get_publishers_info_by_topic(name)),
+                            sub=ends(node.get_subscriptions_info_by_topic(name)))
+    return nodes, topics
+
+
+def graph_problems(node, expect_input=False):
+    nodes, topics = graph_view(node)
+    problems = []
+    for n in NODES:
+        if "/ahc/" + n not in nodes:
+            problems.append("node /ahc/%s: expected in the graph, saw nodes %s" % (n, nodes))
+    expected = list(TOPICS)
+    if expect_input:
+        expected.append(("/ahc/mru/input", "ahc_msgs/msg/HeaveState", None, SENSOR, None))
+    subscriber_of = {"/ahc/estop": "valve_driver", "/ahc/mru/input": "mru"}
+    for name, type_name, publisher, _kind, _rate in expected:
+        t = topics.get(name)
+        if t is None:
+            problems.append("topic %s: expected [%s], not in the graph" % (name, type_name))
+            continue
+        if publisher is not None:
+            want = ("/ahc/" + publisher, type_name)
+            if want not in t["pub"]:
+                problems.append("topic %s: expected publisher %s [%s], saw publishers %s"
+                                % (name, want[0], type_name, t["pub"]))
+            other = [p for p in t["pub"] if p[1] != type_name]
+            if other:
+                problems.append("topic %s: expected only type %s, saw %s" % (name, type_name, other))
+        else:
+            want = ("/ahc/" + subscriber_of[name], type_name)
+            if want not in t["sub"]:
+                problems.append("topic %s: expected subscriber %s [%s], saw subscribers %s"
+                                % (name, want[0], type_name, t["sub"]))
+    return problems
+
+
+def wait_for_graph(client, suite, expect_input=False):
+    end = time.monotonic() + DISCOVERY_TIMEOUT
+    problems = ["not checked"]
+    while time.monotonic() < end:
+        assert suite.proc.poll() is None, "ahc launch ended early (%s):\n%s" % (suite.proc.returncode, suite.tail())
+        problems = graph_problems(client.node, expect_input)
+        if not problems:
+            return time.monotonic() - (end - DISCOVERY_TIMEOUT)
+        time.sleep(0.2)
+    pytest.fail("the ROS graph seen from rclpy after %.0f s:\n  %s\n%s"
+                % (DISCOVERY_TIMEOUT, "\n  ".join(problems), suite.tail()), pytrace=False)
+
+
+def window(buf, t_from=None, t_to=None, suite=None):
+    """Records whose header stamp is in [t_from, t_to] s of suite time."""
+    out = []
+    for arrival, m in list(buf):
+        t = stamp(m) - suite.t0 if hasattr(m, "header") else None
+        if t is None or ((t_from is None or t >= t_from) and (t_to is None or t <= t_to)):
+            out.append((arrival, m))
+    return out
+
+
+def slope(xs, ys):
+    n = len(xs)
+    mx, my = sum(xs) / n, sum(ys) / n
+    sxx = sum((x - mx) ** 2 for x in xs)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx > 0 else float("nan")
+
+
+def rate_of(records):
+    """The rate as received here: the publisher's sequence number against arrival time (least
+    squares: a sample lost on the way does not lower it, a late one hardly moves it); and as
+    published: sequence number against the message's stamp."""
+    arrival = slope([a for a, _ in records], [m.seq for _, m in records])
+    stamped = slope([stamp(m) for _, m in records], [m.seq for _, m in records])
+    return arrival, stamped, len(records)
+
+
+def zero_crossings(samples):
+    """Times where the signal crosses zero (linear interpolation), from (t, x) samples."""
+    out = []
+    for (t0, x0), (t1, x1) in zip(samples, samples[1:]):
+        if (x0 < 0 <= x1) or (x0 >= 0 > x1):
+            if x1 != x0:
+                out.append(t0 + (t1 - t0) * (-x0) / (x1 - x0))
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# Run 1: the shipped case, simulated heave
+
+
+@pytest.fixture(scope="module")
+def suite1(tmp_path_factory):
+    s = Suite(tmp_path_factory.mktemp("case"))
+    s.wait_up()
+    # A participant that exists before the suite's nodes start may never learn of their first
+    # endpoints (RustDDS; see ahc_ros::graph::Announcer): the client joins a running suite.
+    client = s.client = Client()
+    bufs = {}
+    # The 100 Hz and 50 Hz topics all along; the 1 kHz ones only while a test needs them
+    # (this Python process at 5 kHz takes most of a core, and the suite's loop stalls when
+    # the machine runs out of CPU).
+    for name, type_name, _pub, kind, rate_param in TOPICS:
+        if name != "/ahc/estop" and name not in FAST:
+            bufs[name] = client.record(name, MSG_CLASSES[type_name], qos(kind))
+    events = client.record("/parameter_events", ParameterEvent,
+                           QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE))
+    s.bufs, s.events = bufs, events
+    s.helpers = {}
+    yield s
+    for p in s.helpers.values():
+        if p.poll() is None:
+            p.kill()
+            p.communicate()
+    client.close()
+    s.kill()
+
+
+def test_case_suits_the_checks():
+    p = case().params
+    seen = {k: p[k] for k in ("heave.kind", "heave.application", "mru.source", "mru.input_topic", "valve.kind",
+                              "driver.d3fp_input", "regulator.strategy")}
+    want = {"heave.kind": "sine", "heave.application": seen["heave.application"], "mru.source": "simulated",
+            "mru.input_topic": "mru/input", "valve.kind": "d3fp", "driver.d3fp_input": "voltage",
+            "regulator.strategy": seen["regulator.strategy"]}
+    assert seen == want and seen["regulator.strategy"] != "open_loop", (
+        "%s: the checks need a closed-loop case with sine heave from the simulated MRU and a D3FP on voltage; "
+        "expected %s, saw %s" % (CASE.name, want, seen))
+    print("case %s: %.0f kg, supply %.0f bar, tank %.1f bar, heave %.2f m / %.1f s (ramp %.1f s)" % (
+        CASE.name, case().mass, case().supply / 1e5, case().tank / 1e5, case().amplitude, case().period,
+        case().ramp))
+
+
+def test_graph_nodes_topics_and_types(suite1):
+    client = suite1.client
+    took = wait_for_graph(client, suite1)
+    print("graph complete after %.1f s" % took)
+    # The echo/hz helper, run now so that it overlaps the recording.
+    env = ros_env()
+    py = sys.executable
+    helper = str(REPO / "scripts" / "ros_echo.py")
+    suite1.helpers["echo"] = subprocess.Popen([py, helper, "/ahc/sim/truth", "--count", "3"], env=env,
+                                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    suite1.helpers["hz"] = subprocess.Popen([py, helper, "/ahc/heave", "--hz", "--duration", "4"], env=env,
+                                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def record_for(client, suite, names, seconds):
+    """Records the topics `names` for `seconds` from their first message; returns the suite-time
+    window covered."""
+    for name in names:
+        type_name, kind = next((t[1], t[3]) for t in TOPICS if t[0] == name)
+        suite.bufs[name] = client.record(name, MSG_CLASSES[type_name], qos(kind))
+    client.wait("a first message on each of %s" % ", ".join(names), lambda: all(suite.bufs[n] for n in names),
+                DISCOVERY_TIMEOUT, lambda: "nothing on %s" % [n for n in names if not suite.bufs[n]])
+    t_from = suite.suite_time()
+    suite.wait_suite_time(t_from + seconds)
+    for name in names:
+        client.unrecord(name)
+    return t_from, suite.suite_time()
+
+
+def test_every_topic_decodes_with_its_rate(suite1):
+    client = suite1.client
+    # During the ramp-up: the deviation is checked after it.
+    t_from, t_to = record_for(client, suite1, FAST, RATE_WINDOW + 1.0)
+    t_from += 0.5
+    problems = []
+    for name, type_name, _pub, _kind, rate_param in TOPICS:
+        if name == "/ahc/estop":
+            continue
+        rate = case().params[rate_param]
+        buf = suite1.bufs[name]
+        if not buf:
+            problems.append("%s: expected %s messages, received none" % (name, type_name))
+            continue
+        m = buf[-1][1]
+        if type(m).__name__ != type_name.split("/")[-1]:
+            problems.append("%s: expected %s, decoded %s" % (name, type_name, type(m)))
+        recs = window(buf, t_from, t_to, suite1)
+        if len(recs) < 10:
+            problems.append("%s: expected about %.0f Hz over %.1f s, received %d messages" % (
+                name, rate, t_to - t_from, len(recs)))
+            continue
+        arrival, stamped, n = rate_of(recs)
+        print("%-24s %7.1f Hz received, %7.1f Hz published, %5d messages, expected %.0f Hz"
+              % (name, arrival, stamped, n, rate))
+        if not (abs(arrival - rate) <= RATE_TOLERANCE * rate and abs(stamped - rate) <= RATE_TOLERANCE * rate):
+            problems.append("%s: expected %.0f Hz +-%.0f %%, saw %.1f Hz as received (sequence numbers over arrival "
+                            "time) and %.1f Hz as published (over stamps), %d received"
+                            % (name, rate, RATE_TOLERANCE * 100, arrival, stamped, n))
+    assert not problems, "\n".join(problems + [load()])
+
+
+def test_pressures_near_supply_and_tank(suite1):
+    recs = suite1.bufs["/ahc/rig/pressures"]
+    assert len(recs) > 1000, "expected PT1..PT4 samples (1 kHz for %.0f s), saw %d" % (RATE_WINDOW, len(recs))
+    pt1 = [m.p_supply for _, m in recs]
+    pt2 = [m.p_tank for _, m in recs]
+    lo1, hi1, mean1 = min(pt1), max(pt1), sum(pt1) / len(pt1)
+    lo2, hi2, mean2 = min(pt2), max(pt2), sum(pt2) / len(pt2)
+    print("PT1 %.1f..%.1f bar (mean %.2f), PT2 %.2f..%.2f bar (mean %.3f)"
+          % (lo1 / 1e5, hi1 / 1e5, mean1 / 1e5, lo2 / 1e5, hi2 / 1e5, mean2 / 1e5))
+    assert abs(mean1 - case().supply) <= 0.05 * case().supply and lo1 >= 0.85 * case().supply and hi1 <= 1.1 * case().supply, (
+        "PT1: expected near the supply pressure %.0f bar (mean within 5 %%, all within -15..+10 %%), saw mean %.1f, "
+        "%.1f..%.1f bar" % (case().supply / 1e5, mean1 / 1e5, lo1 / 1e5, hi1 / 1e5))
+    assert abs(mean2 - case().tank) <= 0.5e5 and lo2 >= 0 and hi2 <= case().tank + 2e5, (
+        "PT2: expected near the tank pressure %.1f bar (mean within 0.5 bar, all within 0..%.0f bar), saw mean %.2f, "
+        "%.2f..%.2f bar" % (case().tank / 1e5, (case().tank + 2e5) / 1e5, mean2 / 1e5, lo2 / 1e5, hi2 / 1e5))
+    for _, m in recs[:: max(1, len(recs) // 100)]:
+        assert all(math.isfinite(v) for v in (m.p_a, m.p_b)), "PT3/PT4 not finite: %s" % m
+
+
+def test_deviation_spool_and_modes(suite1):
+    client = suite1.client
+    # The spool around the heave's speed peak (heave zero crossing at 2 periods), alone at 1 kHz.
+    peak = 2 * case().period
+    suite1.wait_suite_time(peak - 1.2)
+    suite1.bufs["/ahc/rig/spool"] = []
+    spool_from, spool_to = record_for(client, suite1, ["/ahc/rig/spool"], 2.4)
+    suite1.wait_suite_time(case().record_until)
+    truth = window(suite1.bufs["/ahc/sim/truth"], case().ramp, case().record_until, suite1)
+    assert len(truth) > 100, "expected sim/truth samples after the ramp-up, saw %d" % len(truth)
+    worst = max(truth, key=lambda r: abs(r[1].deviation))[1]
+    rms = math.sqrt(sum(m.deviation ** 2 for _, m in truth) / len(truth))
+    print("payload deviation after the ramp-up: peak %.1f mm at t %.2f s, RMS %.1f mm"
+          % (worst.deviation * 1e3, stamp(worst) - suite1.t0, rms * 1e3))
+    assert abs(worst.deviation) < 0.05 * case().amplitude, (
+        "payload deviation after the ramp-up (t >= %.0f s): expected below %.0f mm (5 %% of the heave amplitude), "
+        "saw %.1f mm at t %.2f s (RMS %.1f mm); %s" % (case().ramp, 0.05 * case().amplitude * 1e3,
+                                                      worst.deviation * 1e3, stamp(worst) - suite1.t0, rms * 1e3,
+                                                      load()))
+    spool = [m.spool for _, m in suite1.bufs["/ahc/rig/spool"]]
+    assert len(spool) > 1000, "spool: expected 1 kHz over %.1f..%.1f s, saw %d" % (spool_from, spool_to, len(spool))
+    print("spool around the heave speed peak (%.1f..%.1f s): %.3f..%.3f" % (spool_from, spool_to, min(spool),
+                                                                         max(spool)))
+    assert all(-1.0 <= s <= 1.0 for s in spool) and max(abs(s) for s in spool) > 0.1, (
+        "spool at the heave's speed peak: expected within -1..1 and moving (|spool| > 0.1), saw %.4f..%.4f"
+        % (min(spool), max(spool)))
+    cmds = [m for _, m in suite1.bufs["/ahc/valve/command"]]
+    assert cmds and all(-1.0 <= c.demand <= 1.0 for c in cmds), "valve command demand: expected within -1..1"
+    drives = [m for _, m in window(suite1.bufs["/ahc/valve/drive"], 1.0, case().record_until, suite1)]
+    off = [d for d in drives if not d.enabled or d.fault != ahc.ValveDrive.FAULT_NONE]
+    print("valve drive: %d of %d samples faulted%s" % (len(off), len(drives),
+                                                      (" (first: %s)" % off[0].fault_detail) if off else ""))
+    # A stall of the loop longer than driver.timeout (a loaded machine) makes a few stale-command faults.
+    assert drives and len(off) <= 0.01 * len(drives), (
+        "valve drive: expected enabled without fault (at most 1 %% of the samples), saw %d of %d faulted, first %s"
+        % (len(off), len(drives), off[:1]))
+    assert all(d.valve_kind == ahc.ValveDrive.VALVE_D3FP and d.signal_unit == ahc.ValveDrive.UNIT_VOLT
+               and abs(d.signal) <= 10.0 for d in drives), "valve drive: expected D3FP volts within +-10 V"
+    status = [m for _, m in window(suite1.bufs["/ahc/regulator/status"], 1.0, case().record_until, suite1)]
+    modes = sorted({s.mode for s in status})
+    assert status and modes == [ahc.RegulatorStatus.MODE_AHC], (
+        "regulator status: expected mode AHC (%d) throughout, saw modes %s" % (ahc.RegulatorStatus.MODE_AHC, modes))
+    assert all(s.heave_valid for s in status) and status[-1].strategy == "ConstantFfw", (
+        "regulator status: expected heave_valid and strategy ConstantFfw, saw %s" % status[-1])
+
+
+def test_heave_amplitude_and_period(suite1):
+    suite1.wait_suite_time(case().record_until)
+    recs = window(suite1.bufs["/ahc/heave"], case().ramp + 0.5, case().record_until, suite1)
+    assert len(recs) > 100, "expected heave samples after the ramp-up, saw %d" % len(recs)
+    samples = sorted((stamp(m) - suite1.t0, m.heave) for _, m in recs)
+    zs = [z for _, z in samples]
+    amplitude = (max(zs) - min(zs)) / 2
+    crossings = zero_crossings(samples)
+    assert len(crossings) >= 2, "expected at least 2 zero crossings of the heave in %.1f..%.1f s, saw %s" % (
+        samples[0][0], samples[-1][0], crossings)
+    period = 2 * (crossings[-1] - crossings[0]) / (len(crossings) - 1)
+    print("heave amplitude %.4f m, period %.3f s (%d crossings)" % (amplitude, period, len(crossings)))
+    assert abs(amplitude - case().amplitude) <= 0.05 * case().amplitude, (
+        "heave amplitude: expected %.3f m +-5 %%, saw %.4f m" % (case().amplitude, amplitude))
+    assert abs(period - case().period) <= 0.05 * case().period, "heave period: expected %.2f s +-5 %%, saw %.3f s" % (case().period, period)
+    bad = [m for _, m in recs if not m.valid or m.source != ahc.HeaveState.SOURCE_SINE]
+    assert not bad, "heave: expected valid samples from SOURCE_SINE, saw %s" % bad[0]
+
+
+def test_parameters_read_and_set(suite1):
+    client = suite1.client
+    plant = client.parameter_client("/ahc/plant")
+    regulator = client.parameter_client("/ahc/regulator")
+    for name, c in (("/ahc/plant", plant), ("/ahc/regulator", regulator)):
+        assert c.wait_for_services(timeout_sec=10.0), "%s: parameter services not found within 10 s" % name
+
+    def get(c, names, who):
+        r = client.call(c.get_parameters(names), "get_parameters %s on %s" % (names, who))
+        return {n: parameter_value_to_python(v) for n, v in zip(names, r.values)}
+
+    got = get(plant, ["payload.mass", "hpu.supply_pressure", "valve.kind"], "/ahc/plant")
+    want = {"payload.mass": case().mass, "hpu.supply_pressure": case().supply, "valve.kind": "d3fp"}
+    assert got == want, "/ahc/plant parameters: expected %s, saw %s" % (want, got)
+    listed = client.call(plant.list_parameters(["payload"], 0), "list_parameters on /ahc/plant").result.names
+    assert "payload.mass" in listed, "list_parameters(payload): expected payload.mass, saw %s" % listed
+    desc = client.call(plant.describe_parameters(["payload.mass"]), "describe payload.mass").descriptors[0]
+    assert desc.read_only, "payload.mass: expected read-only while running, described as %s" % desc
+    r = client.call(plant.set_parameters([Parameter("payload.mass", value=600.0)]), "set payload.mass").results[0]
+    assert not r.successful, "set payload.mass (read-only): expected refused, saw accepted"
+    got = get(plant, ["payload.mass"], "/ahc/plant")
+    assert got["payload.mass"] == case().mass, "payload.mass after a refused set: expected %s, saw %s" % (case().mass, got)
+
+    got = get(regulator, ["regulator.kp", "regulator.ffw_gain", "regulator.strategy"], "/ahc/regulator")
+    want = {"regulator.kp": 1.0, "regulator.ffw_gain": 0.6, "regulator.strategy": "constant_ffw"}
+    assert got == pytest.approx(want), "/ahc/regulator parameters: expected %s, saw %s" % (want, got)
+
+    cmds = client.record("/ahc/valve/command", ahc.ValveCommand, qos(COMMAND))
+    time.sleep(1.0)
+    before = [m.ffw for a, m in cmds if a > time.monotonic() - 0.8]
+    assert before and max(abs(f) for f in before) > 0.05, (
+        "valve command feedforward before the set: expected active (|ffw| > 0.05), saw max %.4f"
+        % max((abs(f) for f in before), default=float("nan")))
+
+    def set_and_see(value, check, what):
+        t_set = time.monotonic()
+        r = client.call(regulator.set_parameters([Parameter("regulator.ffw_gain", value=value)]),
+                        "set regulator.ffw_gain").results[0]
+        assert r.successful, "set regulator.ffw_gain=%s: expected accepted, refused: %s" % (value, r.reason)
+        t_done = time.time()
+        got = get(regulator, ["regulator.ffw_gain"], "/ahc/regulator")["regulator.ffw_gain"]
+        assert got == value, "regulator.ffw_gain after the set: expected %s, saw %s" % (value, got)
+        # The effect: commands sent from 100 ms after the reply on, for a second.
+        time.sleep(1.2)
+        after = [m.ffw for a, m in cmds if t_done + 0.1 < stamp(m) < t_done + 1.1]
+        assert len(after) > 100, "valve commands after the set: expected about 1000 in 1 s, saw %d" % len(after)
+        assert check(after), "valve command feedforward after regulator.ffw_gain=%s: expected %s, saw %.4f..%.4f" % (
+            value, what, min(after), max(after))
+        return t_set
+
+    try:
+        t_set = set_and_see(0.0, lambda f: all(x == 0.0 for x in f), "0 in every command")
+        set_and_see(0.6, lambda f: max(abs(x) for x in f) > 0.05, "active again (|ffw| > 0.05)")
+    finally:
+        client.unrecord("/ahc/valve/command")
+    changed = [(e.node, p.name) for a, e in list(suite1.events) if a >= t_set for p in e.changed_parameters]
+    assert ("/ahc/regulator", "regulator.ffw_gain") in changed, (
+        "/parameter_events: expected a change of regulator.ffw_gain from /ahc/regulator, saw %s" % changed)
+
+
+def test_estop_neutral_within_100ms_then_rearm(suite1):
+    client = suite1.client
+    drives = client.record("/ahc/valve/drive", ahc.ValveDrive, qos(COMMAND))
+    spools = client.record("/ahc/rig/spool", ahc.SpoolFeedback, qos(SENSOR))
+    pub = client.publisher(Bool, "/ahc/estop", qos(LATCHED, 1))
+    try:
+        client.wait("the valve driver to subscribe /ahc/estop", lambda: pub.get_subscription_count() >= 1, 10.0,
+                    lambda: "%d subscriptions" % pub.get_subscription_count())
+        client.wait("valve drives", lambda: len(drives) > 200, 10.0, lambda: "%d" % len(drives))
+        n0 = len(drives)
+        assert all(m.enabled for _, m in drives[n0 - 50:n0]), "valve drive: expected enabled before the stop"
+        t_pub, t_pub_wall = time.monotonic(), time.time()
+        pub.publish(Bool(data=True))
+
+        def first_stop():
+            return next(((a, m) for a, m in drives[n0:] if m.fault == ahc.ValveDrive.FAULT_ESTOP), None)
+
+        client.wait("a valve drive with FAULT_ESTOP", lambda: first_stop() is not None, 2.0,
+                    lambda: "last drive %s" % (drives[-1][1] if drives else None))
+        arrival, m = first_stop()
+        seen_after, stamp_after = arrival - t_pub, stamp(m) - t_pub_wall
+        print("emergency stop: neutral drive received %.1f ms after the publish (stamped %.1f ms after it)"
+              % (seen_after * 1e3, stamp_after * 1e3))
+        assert max(seen_after, stamp_after) <= ESTOP_DEADLINE, (
+            "emergency stop: expected the valve drive at neutral within %.0f ms of the publish, received it after "
+            "%.1f ms (stamped by the driver %.1f ms after the publish)"
+            % (ESTOP_DEADLINE * 1e3, seen_after * 1e3, stamp_after * 1e3))
+        assert (m.signal, m.demand, m.enabled) == (0.0, 0.0, False), (
+            "emergency stop: expected neutral (signal 0 V, demand 0, enabled false), saw signal %s, demand %s, "
+            "enabled %s" % (m.signal, m.demand, m.enabled))
+        time.sleep(0.5)
+        held = [d for a, d in drives[n0:] if a >= arrival]
+        not_neutral = [d for d in held if d.enabled or d.signal != 0.0 or d.demand != 0.0
+                       or d.fault != ahc.ValveDrive.FAULT_ESTOP]
+        assert len(held) > 10 and not not_neutral, (
+            "while stopped: expected every drive neutral with FAULT_ESTOP, saw %d of %d not, first %s"
+            % (len(not_neutral), len(held), not_neutral[:1]))
+        spool = [s.spool for a, s in spools if a > arrival + 0.3]
+        assert spool and max(abs(s) for s in spool) < 0.02, (
+            "spool 0.3 s into the stop: expected closed (|spool| < 0.02), saw up to %.4f"
+            % max((abs(s) for s in spool), default=float("nan")))
+
+        n1 = len(drives)
+        t_arm = time.monotonic()
+        pub.publish(Bool(data=False))
+        client.wait("the valve drive re-armed (enabled, FAULT_NONE)",
+                    lambda: any(d.enabled and d.fault == ahc.ValveDrive.FAULT_NONE for _, d in drives[n1:]), 2.0,
+                    lambda: "last drive %s" % (drives[-1][1] if drives else None))
+        a, _ = next((a, d) for a, d in drives[n1:] if d.enabled and d.fault == ahc.ValveDrive.FAULT_NONE)
+        print("re-armed: enabled drive %.1f ms after the publish" % ((a - t_arm) * 1e3))
+        time.sleep(0.3)
+        late = [d for _, d in drives[n1:] if _ > a]
+        assert late and all(d.enabled for d in late), "after re-arming: expected the drive to stay enabled"
+    finally:
+        client.destroy_publisher(pub)
+        client.unrecord("/ahc/valve/drive")
+        client.unrecord("/ahc/rig/spool")
+
+
+def test_echo_helper(suite1):
+    out, err = suite1.helpers["echo"].communicate(timeout=60)
+    assert suite1.helpers["echo"].returncode == 0, "ros_echo.py /ahc/sim/truth --count 3 failed:\n%s" % err
+    docs = [d for d in yaml.safe_load_all(out) if d is not None]
+    assert len(docs) == 3, "ros_echo.py --count 3: expected 3 YAML documents, saw %d:\n%s" % (len(docs), out)
+    fields = list(ahc.PayloadTruth.get_fields_and_field_types())
+    for d in docs:
+        assert list(d) == fields, "ros_echo.py: expected the fields %s in order, saw %s" % (fields, list(d))
+        assert d["header"]["frame_id"] == "winch" and d["header"]["stamp"]["sec"] > 1_600_000_000, d
+        assert all(isinstance(d[f], float) for f in fields[2:]), d
+    assert [d["seq"] for d in docs] == sorted(d["seq"] for d in docs), docs
+    out, err = suite1.helpers["hz"].communicate(timeout=60)
+    assert suite1.helpers["hz"].returncode == 0, "ros_echo.py /ahc/heave --hz failed:\n%s" % err
+    assert "average rate:" in out, out
+    summary = json.loads(out.strip().splitlines()[-1].split("summary: ", 1)[1])
+    print("ros_echo.py --hz /ahc/heave: %s" % summary)
+    assert summary["type"] == "ahc_msgs/msg/HeaveState", summary
+    assert abs(summary["published_rate_hz"] - 100.0) <= 20.0, (
+        "ros_echo.py --hz /ahc/heave: expected 100 Hz +-20 %%, saw %s" % summary)
+
+
+def stop_and_check(suite):
+    t = time.monotonic()
+    code, output = suite.stop()
+    took = time.monotonic() - t
+    print("ahc launch stopped in %.1f s" % took)
+    end = time.monotonic() + 5
+    while suite.group_alive() and time.monotonic() < end:
+        time.sleep(0.1)
+    left = suite.leftovers()
+    assert code == 0, "ahc launch after SIGINT: expected exit 0 with every node stopped cleanly, saw %s:\n%s" % (
+        code, suite.tail())
+    for n in NODES:
+        assert any(line.split() == ["node", n, "stopped", "cleanly"] for line in output.splitlines()), (
+            "ahc launch: expected `node %s stopped cleanly`, saw:\n%s" % (n, output))
+    assert not left, "after the shutdown: expected no process of the suite left, saw:\n%s" % "\n".join(left)
+
+
+def test_shutdown_leaves_no_process(suite1):
+    stop_and_check(suite1)
+
+
+# ---------------------------------------------------------------------------------------------
+# Run 2: heave from a topic
+
+FEED_AMPLITUDE, FEED_PERIOD, FEED_TIME = 0.3, 4.0, 8.0
+
+
+@pytest.fixture(scope="module")
+def suite2(tmp_path_factory):
+    s = Suite(tmp_path_factory.mktemp("topic"), sets=["mru.source=topic"])
+    s.wait_up()
+    client = s.client = Client()
+    s.bufs = {}
+    for name in ("/ahc/heave", "/ahc/regulator/status"):
+        type_name, kind = next((t[1], t[3]) for t in TOPICS if t[0] == name)
+        s.bufs[name] = client.record(name, MSG_CLASSES[type_name], qos(kind))
+    yield s
+    client.close()
+    s.kill()
+
+
+def feed_heave(pub, stop, sent):
+    """100 Hz sine heave, stamped now, until `stop`; records (wall time, z)."""
+    t0 = time.time()
+    seq = 0
+    next_t = time.monotonic()
+    while not stop.is_set():
+        now = time.time()
+        t = now - t0
+        w = 2 * math.pi / FEED_PERIOD
+        m = ahc.HeaveState()
+        m.header.stamp.sec, m.header.stamp.nanosec = int(now), int((now % 1) * 1e9)
+        m.header.frame_id = "smoke_test"
+        m.seq = seq
+        m.heave = FEED_AMPLITUDE * math.sin(w * t)
+        m.heave_rate = FEED_AMPLITUDE * w * math.cos(w * t)
+        m.heave_accel = -FEED_AMPLITUDE * w * w * math.sin(w * t)
+        m.valid = True
+        m.source = ahc.HeaveState.SOURCE_SINE
+        pub.publish(m)
+        sent.append((now, m.heave))
+        seq += 1
+        next_t += 0.01
+        time.sleep(max(0.0, next_t - time.monotonic()))
+    return t0
+
+
+def interp(series, t):
+    """Linear interpolation in a sorted (t, x) series."""
+    lo, hi = 0, len(series) - 1
+    if t <= series[0][0]:
+        return series[0][1]
+    if t >= series[hi][0]:
+        return series[hi][1]
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if series[mid][0] <= t:
+            lo = mid
+        else:
+            hi = mid
+    (t0, x0), (t1, x1) = series[lo], series[hi]
+    return x0 + (x1 - x0) * (t - t0) / (t1 - t0) if t1 > t0 else x0
+
+
+def fit(xs, ys):
+    n = len(xs)
+    mx, my = sum(xs) / n, sum(ys) / n
+    sxx = sum((x - mx) ** 2 for x in xs)
+    syy = sum((y - my) ** 2 for y in ys)
+    sxy = sum((x - mx) * (y - my) for x, y in zip(xs, ys))
+    return sxy / sxx, sxy / math.sqrt(sxx * syy)
+
+
+def test_heave_from_topic_drives_the_regulator(suite2):
+    client = suite2.client
+    wait_for_graph(client, suite2, expect_input=True)
+    status = suite2.bufs["/ahc/regulator/status"]
+    heave = suite2.bufs["/ahc/heave"]
+    # No heave yet: the MRU publishes nothing or invalid samples, the regulator holds the hook.
+    client.wait("regulator status", lambda: len(status) > 0, 10.0)
+    time.sleep(1.0)
+    recent = [m for a, m in status if a > time.monotonic() - 0.5]
+    assert recent and all(m.mode == ahc.RegulatorStatus.MODE_HOLD and not m.heave_valid for m in recent), (
+        "regulator before any heave on /ahc/mru/input: expected HOLD without valid heave, saw (mode, heave_valid) %s"
+        % sorted({(m.mode, m.heave_valid) for m in recent}))
+    early = [m for _, m in heave]
+    assert all(not m.valid for m in early), (
+        "/ahc/heave before any input on /ahc/mru/input: expected nothing or invalid samples, saw %d valid of %d"
+        % (sum(m.valid for m in early), len(early)))
+
+    pub = client.publisher(ahc.HeaveState, "/ahc/mru/input", qos(SENSOR, 10))
+    client.wait("the MRU to subscribe /ahc/mru/input", lambda: pub.get_subscription_count() >= 1, 10.0)
+    stop, sent = threading.Event(), []
+    n_status, n_heave = len(status), len(heave)
+    feeder = threading.Thread(target=feed_heave, args=(pub, stop, sent), daemon=True)
+    t_start = time.time()
+    feeder.start()
+    try:
+        time.sleep(FEED_TIME)
+    finally:
+        stop.set()
+        feeder.join()
+    t_end = time.time()
+    t_stop = time.monotonic()
+    time.sleep(1.0)
+    client.destroy_publisher(pub)
+
+    # The MRU republishes it as /ahc/heave (SOURCE_TOPIC), stamped by the MRU.
+    series = sorted(sent)
+    rep = [m for _, m in heave[n_heave:] if t_start + 0.5 < stamp(m) < t_end]
+    assert len(rep) > 0.5 * 100 * (FEED_TIME - 0.5), (
+        "/ahc/heave while feeding: expected about 100 Hz, saw %d messages in %.1f s" % (len(rep), FEED_TIME - 0.5))
+    assert all(m.source == ahc.HeaveState.SOURCE_TOPIC for m in rep), (
+        "/ahc/heave source: expected SOURCE_TOPIC (%d), saw %s" % (ahc.HeaveState.SOURCE_TOPIC,
+                                                                   sorted({m.source for m in rep})))
+    err = [m.heave - interp(series, stamp(m)) for m in rep]
+    rms = math.sqrt(sum(e * e for e in err) / len(err))
+    print("/ahc/heave vs the fed heave: RMS difference %.1f mm over %d samples" % (rms * 1e3, len(rep)))
+    assert rms < 0.05 * FEED_AMPLITUDE, (
+        "/ahc/heave: expected the fed heave (RMS difference below %.0f mm), saw %.1f mm"
+        % (0.05 * FEED_AMPLITUDE * 1e3, rms * 1e3))
+
+    # The regulator follows it: AHC mode, set-point = offset - heave, the hook after the set-point.
+    fed = [m for a, m in status[n_status:] if t_start + 1.0 < stamp(m) < t_end]
+    assert len(fed) > 20, "regulator status while feeding: expected about 50 Hz, saw %d" % len(fed)
+    modes = sorted({m.mode for m in fed})
+    assert modes == [ahc.RegulatorStatus.MODE_AHC] and all(m.heave_valid for m in fed), (
+        "regulator while heave is fed: expected AHC with valid heave, saw modes %s" % modes)
+    gain, corr = fit([interp(series, stamp(m)) for m in fed], [m.setpoint for m in fed])
+    span = max(m.setpoint for m in fed) - min(m.setpoint for m in fed)
+    dev = math.sqrt(sum(m.deviation ** 2 for m in fed) / len(fed))
+    print("regulator set-point vs fed heave: slope %.3f, correlation %.4f, %.3f m peak to peak; hook error RMS "
+          "%.1f mm" % (gain, corr, span, dev * 1e3))
+    assert -1.1 < gain < -0.9 and corr < -0.98, (
+        "regulator set-point: expected to follow -heave (slope -1 +-0.1, correlation below -0.98), saw slope %.3f, "
+        "correlation %.4f" % (gain, corr))
+    assert abs(span - 2 * FEED_AMPLITUDE) < 0.2 * FEED_AMPLITUDE, (
+        "regulator set-point: expected about %.2f m peak to peak, saw %.3f m" % (2 * FEED_AMPLITUDE, span))
+    # The hook after the set-point: the status's deviation is the hook's error (its sign aside).
+    assert dev < 0.2 * FEED_AMPLITUDE, (
+        "hook position: expected to follow the set-point (RMS error below %.0f mm), saw %.1f mm"
+        % (0.2 * FEED_AMPLITUDE * 1e3, dev * 1e3))
+
+    # Heave stops: stale after regulator.heave_timeout (0.2 s), the regulator holds.
+    after = [(a, m) for a, m in status if a > t_stop]
+    hold = next((a for a, m in after if m.mode == ahc.RegulatorStatus.MODE_HOLD and not m.heave_valid), None)
+    assert hold is not None and hold - t_stop < 1.0, (
+        "regulator after the heave stopped: expected HOLD within 1 s, saw modes %s"
+        % sorted({m.mode for _, m in after}))
+    print("regulator holds %.0f ms after the last heave" % ((hold - t_stop) * 1e3))
+
+
+def test_shutdown_after_topic_run_leaves_no_process(suite2):
+    stop_and_check(suite2)
