@@ -6,7 +6,7 @@
 use crate::config::Config;
 use crate::control::{regulator_for, DriveOutput, HeaveInput, Regulator, RegulatorInput, RegulatorOutput, ValveDriver};
 use crate::error::StepError;
-use crate::heave::{Application, Heave, HeaveSample};
+use crate::heave::{Application, HeaveSample, SimulatedMru, VesselMotion};
 use crate::params::ParamError;
 use crate::plant::sensors::Measurements;
 use crate::plant::{Plant, Truth};
@@ -61,8 +61,13 @@ pub struct Simulation {
     plant: Plant,
     regulator: Regulator,
     driver: ValveDriver,
-    /// The heave as the MRU measures it (here: exactly).
-    mru: Heave,
+    /// The crane tip's heave as it is (for the deviation on the rig).
+    heave: VesselMotion,
+    /// The heave as the MRU reports it to the regulator: exactly and every
+    /// tick with the default `mru.*`, else sampled at `mru.rate` and held.
+    mru: SimulatedMru,
+    mru_every: u64,
+    mru_held: HeaveInput,
     application: Application,
     dt: f64,
     tick: u64,
@@ -74,13 +79,19 @@ pub struct Simulation {
 impl Simulation {
     /// `open_loop_csv`: the text of `regulator.open_loop_csv` when that profile is used.
     pub fn new(cfg: &Config, open_loop_csv: Option<&str>) -> Result<Self, ParamError> {
+        let mru = SimulatedMru::new(&cfg.heave, &cfg.mru)?;
+        let dt = cfg.sim.control_period;
+        let mru_every = if mru.is_ideal() { 1 } else { (1.0 / (cfg.mru.rate * dt)).round().max(1.0) as u64 };
         Ok(Simulation {
             plant: Plant::new(cfg)?,
             regulator: regulator_for(cfg, open_loop_csv)?,
             driver: ValveDriver::new(cfg.valve.kind, &cfg.driver)?,
-            mru: Heave::new(&cfg.heave)?,
+            heave: VesselMotion::new(&cfg.heave, &cfg.mru.rao, cfg.mru.lever_arm)?,
+            mru,
+            mru_every,
+            mru_held: HeaveInput { z: 0.0, rate: None, accel: None, valid: false, stamp: 0.0 },
             application: cfg.heave.application,
-            dt: cfg.sim.control_period,
+            dt,
             tick: 0,
             summary: SummaryBuilder::new(cfg),
             record: Record::default(),
@@ -104,17 +115,21 @@ impl Simulation {
         let t = self.time();
         let r = &mut self.record;
         r.t = t;
-        r.heave = self.mru.sample(t);
+        r.heave = self.heave.sample(t).tip;
         r.measured = self.plant.read();
         let (heave, measured) = (r.heave, r.measured);
-        let input = RegulatorInput {
-            heave: Some(HeaveInput {
-                z: heave.z,
-                rate: Some(heave.rate),
-                accel: Some(heave.accel),
-                valid: true,
+        if self.tick % self.mru_every == 0 {
+            let m = self.mru.sample(t);
+            self.mru_held = HeaveInput {
+                z: m.heave.z,
+                rate: Some(m.heave.rate),
+                accel: Some(m.heave.accel),
+                valid: m.valid,
                 stamp: t,
-            }),
+            };
+        }
+        let input = RegulatorInput {
+            heave: Some(self.mru_held),
             p_supply: measured.p_supply,
             p_a: measured.p_a,
             p_b: measured.p_b,

@@ -10,17 +10,14 @@
 //! heave only, in 1 cm steps at 100 Hz (as TSS1), whose rate and
 //! acceleration the node's Kalman filter estimates.
 //!
-//! `closed_loop` is `ahc_core::sim::Simulation::step` with the heave the
-//! regulator sees taken from a [`SimulatedMru`] (the hook proposed for
-//! `sim.rs`); a test holds it bit-identical to `Simulation` for an ideal MRU.
+//! Each run is `ahc sim` on the case with these `mru.*` settings: the
+//! simulation samples its simulated MRU at `mru.rate` and holds the sample.
 //!
 //! `cargo test -p ahc_core --release --test mru_delay -- --nocapture` prints the table.
 
 use ahc_core::config::{Config, ParamFile};
-use ahc_core::control::{regulator_for, HeaveInput, RegulatorInput, ValveDriver};
-use ahc_core::heave::{Heave, MruParams, PredictionKind, PredictionParams, SimulatedMru};
+use ahc_core::heave::{MruParams, PredictionKind, PredictionParams};
 use ahc_core::params::ParamValue;
-use ahc_core::plant::Plant;
 use ahc_core::sim::Simulation;
 
 const CASE: &str = include_str!("../../../params/load_cases/rig_500kg_heave1.yaml");
@@ -49,54 +46,20 @@ struct Deviation {
     peak: f64,
 }
 
-/// One closed-loop run; the MRU is sampled every `mru_period` s and held.
-fn closed_loop(cfg: &Config, mru: &MruParams, mru_period: f64, mut each: impl FnMut(f64, f64)) -> Deviation {
-    let mut plant = Plant::new(cfg).unwrap();
-    let mut regulator = regulator_for(cfg, None).unwrap();
-    let mut driver = ValveDriver::new(cfg.valve.kind, &cfg.driver).unwrap();
-    let mut truth = Heave::new(&cfg.heave).unwrap();
-    let mut sensor = SimulatedMru::new(&cfg.heave, mru).unwrap();
-    let dt = cfg.sim.control_period;
-    let every = (mru_period / dt).round().max(1.0) as u64;
-    let ticks = (DURATION / dt).round() as u64;
-    let mut held: Option<HeaveInput> = None;
+/// One closed-loop run with this MRU, sampled at `rate` Hz.
+fn closed_loop(mru: MruParams, rate: f64) -> Deviation {
+    let base = config();
+    let cfg = Config { mru: MruParams { rate, ..mru }, ..base };
+    let mut sim = Simulation::new(&cfg, None).unwrap();
     let (mut sum2, mut n, mut peak) = (0.0, 0.0, 0.0f64);
-    for tick in 0..ticks {
-        let t = tick as f64 * dt;
-        let heave = truth.sample(t);
-        if tick % every == 0 {
-            let m = sensor.sample(t);
-            held = Some(HeaveInput {
-                z: m.heave.z,
-                rate: Some(m.heave.rate),
-                accel: Some(m.heave.accel),
-                valid: m.valid,
-                stamp: t,
-            });
-        }
-        let measured = plant.read();
-        let input = RegulatorInput {
-            heave: held,
-            p_supply: measured.p_supply,
-            p_a: measured.p_a,
-            p_b: measured.p_b,
-            motor_angle: measured.motor_angle,
-            motor_speed: measured.motor_speed,
-        };
-        let command = regulator.update(t, dt, &input);
-        driver.command(t, command.demand);
-        let drive = driver.output(t);
-        // The rig: the heave lives in the PLC only, deviation = hook + heave.
-        let deviation = plant.truth().displacement + heave.z;
-        each(t, deviation);
-        if t >= FROM {
-            sum2 += deviation * deviation;
+    sim.run(DURATION, |r| {
+        if r.t >= FROM {
+            sum2 += r.deviation * r.deviation;
             n += 1.0;
-            peak = peak.max(deviation.abs());
+            peak = peak.max(r.deviation.abs());
         }
-        plant.write(&drive.signal);
-        plant.advance(dt).unwrap();
-    }
+    })
+    .unwrap();
     Deviation { rms: (sum2 / n).sqrt(), peak }
 }
 
@@ -114,35 +77,17 @@ fn mru(delay: f64, predict: bool, heave_only: bool) -> MruParams {
 }
 
 #[test]
-fn the_closed_loop_with_an_ideal_mru_is_the_simulation() {
-    let cfg = Config { sim: ahc_core::config::SimParams { duration: 20.0, ..config().sim }, ..config() };
-    let mut sim = Simulation::new(&cfg, None).unwrap();
-    let mut reference = Vec::new();
-    sim.run(20.0, |r| reference.push(r.deviation)).unwrap();
-    let mut mine = Vec::new();
-    let cfg_short = cfg.clone();
-    let _ = closed_loop(&cfg_short, &MruParams::default(), cfg.sim.control_period, |t, d| {
-        if t < 20.0 - 1e-9 {
-            mine.push(d)
-        }
-    });
-    assert_eq!(mine[..reference.len()], reference[..], "the hook changes nothing for an ideal MRU");
-}
-
-#[test]
 fn prediction_removes_most_of_the_deviation_a_delay_adds() {
-    let cfg = config();
-    let dt = cfg.sim.control_period;
     println!("rig 500 kg, constant_ffw, JONSWAP Hs 1.5 m Tp 6 s, deviation over {FROM}..{DURATION} s");
     println!("{:<34} {:>9} {:>9} {:>9} {:>9} {:>9}", "MRU", "delay ms", "RMS mm", "peak mm", "added mm", "removed");
-    for (label, heave_only, period) in
-        [("heave, rate, accel every 1 ms", false, dt), ("heave only, 1 cm, 100 Hz", true, 0.01)]
+    for (label, heave_only, rate) in
+        [("heave, rate, accel every 1 ms", false, 1000.0), ("heave only, 1 cm, 100 Hz", true, 100.0)]
     {
-        let ideal = closed_loop(&cfg, &mru(0.0, false, heave_only), period, |_, _| {});
+        let ideal = closed_loop(mru(0.0, false, heave_only), rate);
         println!("{label:<34} {:>9} {:>9.2} {:>9.2}", 0, ideal.rms * 1e3, ideal.peak * 1e3);
         for delay in [0.05, 0.2] {
-            let late = closed_loop(&cfg, &mru(delay, false, heave_only), period, |_, _| {});
-            let predicted = closed_loop(&cfg, &mru(delay, true, heave_only), period, |_, _| {});
+            let late = closed_loop(mru(delay, false, heave_only), rate);
+            let predicted = closed_loop(mru(delay, true, heave_only), rate);
             // Deviations add roughly in quadrature: the part the delay adds.
             let added = |d: Deviation| (d.rms.powi(2) - ideal.rms.powi(2)).max(0.0).sqrt();
             let removed = 1.0 - added(predicted) / added(late);

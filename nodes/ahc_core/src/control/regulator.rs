@@ -12,7 +12,8 @@
 //! 5. `open_loop`: plays a command profile, no feedback.
 //!
 //! When the heave is invalid or stale the regulator holds the hook where it
-//! is (feedback only, no feedforward), and resumes without a jump.
+//! is (feedback only, no feedforward), and resumes without a jump, returning
+//! to the absolute reference over `transfer_time`.
 
 use super::feedforward::WinchModel;
 use super::filters::LowPass;
@@ -93,6 +94,10 @@ pub struct RegulatorParams {
     pub lead_time: f64,
     /// Heave older than this is stale, s.
     pub heave_timeout: f64,
+    /// Time constant over which, after a hold, the hook returns from where
+    /// it was held to the absolute compensation reference (the PLC's
+    /// mode-transfer time), s; 0 keeps the held position for good.
+    pub transfer_time: f64,
     pub open_loop_profile: OpenLoopKind,
     /// Constant command, and the command before the step, -1..1.
     pub open_loop_command: f64,
@@ -128,6 +133,7 @@ impl Default for RegulatorParams {
             model_volumetric_efficiency: 0.96,
             lead_time: 0.0,
             heave_timeout: 0.2,
+            transfer_time: 5.0,
             open_loop_profile: OpenLoopKind::Constant,
             open_loop_command: 0.0,
             open_loop_step_time: 1.0,
@@ -150,6 +156,7 @@ impl RegulatorParams {
             ("acc_ffw_gain", self.acc_ffw_gain),
             ("pressure_filter_time", self.pressure_filter_time),
             ("lead_time", self.lead_time),
+            ("transfer_time", self.transfer_time),
             ("heave_filter_alpha", self.heave_filter_alpha),
             ("heave_filter_alpha_accel", self.heave_filter_alpha_accel),
         ];
@@ -375,6 +382,8 @@ impl Regulator {
                 let HeaveMotion { z, rate, accel, ffw_rate } = self.heave_motion(t, dt, &h);
                 if let Some(held) = self.held_setpoint.take() {
                     self.offset = held + z;
+                } else if self.p.transfer_time > 0.0 {
+                    self.offset *= (-dt / self.p.transfer_time).exp();
                 }
                 let v_req = -ffw_rate;
                 let a_req = -accel;
@@ -498,12 +507,19 @@ mod tests {
         // Stale heave (older than heave_timeout 0.2 s): the same.
         let stale = r.update(0.5, 1e-3, &input(0.5, 1.0, 0.2, true));
         assert_eq!((stale.mode, stale.setpoint), (Mode::Hold, -0.3));
-        // Back: the reference continues from where it was held.
+        // Back: the reference continues from where it was held ...
         let back = r.update(0.6, 1e-3, &input(0.9, 0.0, 0.6, true));
         assert_eq!(back.mode, Mode::Ahc);
         assert!((back.setpoint + 0.3).abs() < 1e-12, "{back:?}");
-        let later = r.update(0.7, 1e-3, &input(1.0, 0.0, 0.7, true));
-        assert!((later.setpoint + 0.4).abs() < 1e-12, "follows the heave's change: {later:?}");
+        let later = r.update(0.601, 1e-3, &input(1.0, 0.0, 0.601, true));
+        assert!((later.setpoint + 0.4).abs() < 1e-3, "follows the heave's change: {later:?}");
+        // ... and returns to -heave over the transfer time (5 s).
+        let mut last = later;
+        for k in 2..=30_000 {
+            let t = 0.6 + k as f64 * 1e-3;
+            last = r.update(t, 1e-3, &input(1.0, 0.0, t, true));
+        }
+        assert!((last.setpoint + 1.0).abs() < 0.6 * (-30.0f64 / 5.0).exp() + 1e-9, "{last:?}");
     }
 
     #[test]

@@ -6,8 +6,9 @@
 //! ([`super::mru::Conditioner`]). With the defaults it is exactly the heave
 //! of `heave.*` (a test holds them equal), as the suite had before.
 //!
-//! The caller sets the sample rate: the MRU node calls it at `mru.rate`,
-//! a closed-loop simulation may call it every control period.
+//! The caller sets the sample rate: the MRU node and a closed-loop
+//! simulation call it at `mru.rate` (the simulation every control period
+//! when the MRU is ideal).
 //!
 //! The simulated MRU measures at the crane tip directly (it knows the
 //! angular accelerations a real one does not give), so its conditioner
@@ -70,6 +71,11 @@ impl SimulatedMru {
             pitch_rate: self.with_rates.then_some(v.pitch.rate),
             ..MruSample::default()
         }
+    }
+
+    /// With the default `mru.*`: the motion exactly, without delay or rounding.
+    pub fn is_ideal(&self) -> bool {
+        self.ideal
     }
 
     pub fn conditioner(&self) -> &Conditioner {

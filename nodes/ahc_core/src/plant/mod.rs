@@ -19,7 +19,7 @@ pub mod wire;
 
 use crate::config::Config;
 use crate::error::StepError;
-use crate::heave::{Application, Heave, HeaveSample, HeaveSegment};
+use crate::heave::{Application, HeaveSample, HeaveSegment, VesselMotion};
 use crate::params::ParamError;
 use crate::solver::{Rosenbrock, StepStats, Tolerance, STAGE_OFFSET};
 use sensors::{Measurements, Sensors};
@@ -59,8 +59,9 @@ pub struct Plant {
     spool_transitions: (f64, KnownTransitions),
     t: f64,
     solver: Rosenbrock<N>,
-    /// The vessel's heave (vessel application only) and its last sample.
-    vessel: Option<(Heave, HeaveSample)>,
+    /// The crane tip's heave on the vessel (vessel application only: the
+    /// sea of `heave.*` through `mru.rao` and `mru.lever_arm`) and its last sample.
+    vessel: Option<(VesselMotion, HeaveSample)>,
     /// The sea's time at the plant's t = 0, s.
     sea_offset: f64,
     rest_z: f64,
@@ -90,9 +91,9 @@ impl Plant {
         };
         let vessel = match cfg.heave.application {
             Application::Vessel => {
-                let mut h = Heave::new(&cfg.heave)?;
-                let first = h.sample(0.0);
-                Some((h, first))
+                let mut v = VesselMotion::new(&cfg.heave, &cfg.mru.rao, cfg.mru.lever_arm)?;
+                let first = v.sample(0.0).tip;
+                Some((v, first))
             }
             Application::Rig => None,
         };
@@ -148,8 +149,8 @@ impl Plant {
     /// so that a plant started later than the heave source sees the same sea.
     pub fn set_sea_offset(&mut self, offset: f64) {
         self.sea_offset = offset;
-        if let Some((heave, last)) = &mut self.vessel {
-            *last = heave.sample(self.t + offset);
+        if let Some((vessel, last)) = &mut self.vessel {
+            *last = vessel.sample(self.t + offset).tip;
         }
     }
 
@@ -176,8 +177,8 @@ impl Plant {
 
     /// The spool's and the vessel's motion over the next `dt`, as the model sees them.
     fn begin_interval(&mut self, dt: f64) {
-        if let Some((heave, start)) = &mut self.vessel {
-            let end = heave.sample(self.t + self.sea_offset + dt);
+        if let Some((vessel, start)) = &mut self.vessel {
+            let end = vessel.sample(self.t + self.sea_offset + dt).tip;
             self.winch.heave = Some(HeaveSegment::new(self.t, dt, *start, end));
             *start = end;
         }
