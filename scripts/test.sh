@@ -20,7 +20,8 @@ VENV="${AHC_VENV:-$PWD/.venv}"
 say "cargo fmt --check"
 cargo fmt --all -- --check
 
-say "Rust workspace: build and test (release)"
+say "Rust workspace: build (the tests run the node binaries) and test, release"
+cargo build --workspace --release --locked
 cargo test --workspace --release --locked
 
 say "Python tests"

@@ -12,6 +12,6 @@ uint8 mode            # - : one of MODE_*
 
 string strategy       # - : name of the active control strategy
 float64 setpoint      # m : hook position reference, positive up
-float64 deviation     # m : hook position error (measured - setpoint), positive up
+float64 deviation     # m : the regulator's position error, setpoint - hook position (positive: hook below its reference)
 bool heave_valid      # - : true when the heave input is valid and fresh
 string detail         # - : human-readable detail (why this mode, last fault)

@@ -332,7 +332,7 @@ ros_messages! {
         strategy: String,
         /// m : hook position reference, positive up
         setpoint: f64,
-        /// m : hook position error (hook position - setpoint), positive up
+        /// m : the regulator's position error, setpoint - hook position (positive: hook below its reference)
         deviation: f64,
         /// - : true when the heave input is valid and fresh
         heave_valid: bool,

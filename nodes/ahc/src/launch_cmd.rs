@@ -5,8 +5,7 @@
 
 use crate::cases::{self, CaseArgs};
 use crate::processes::{self, stop_all, Running, NODES};
-use ahc_core::sim::Record;
-use ahc_core::summary::SummaryBuilder;
+use ahc_core::summary::{SummaryBuilder, SummarySample};
 use ahc_msgs::{Encoder, HeaveState, PayloadTruth, RegulatorStatus, RigPressures, SpoolFeedback};
 use ahc_ros::{Node, RosArgs, TimeExt};
 use ahc_suite::topics;
@@ -59,6 +58,10 @@ pub fn run(args: &LaunchArgs) -> Result<ExitCode, String> {
             start_time as u64
         )),
     };
+    let recording = out.join(RECORDING);
+    if recording.read_dir().is_ok_and(|mut d| d.next().is_some()) {
+        return Err(format!("{} already holds a recording: choose another --out", recording.display()));
+    }
     std::fs::create_dir_all(out.join("logs")).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let out = out.canonicalize().map_err(|e| e.to_string())?;
     let mut extra = vec![
@@ -116,8 +119,9 @@ async fn supervise(cfg: &ahc_core::config::Config, running: &mut [Running], out:
         .subscription::<RegulatorStatus>(topics::REGULATOR_STATUS.name, (topics::REGULATOR_STATUS.qos)())
         .map_err(err)?;
     let heave = node.subscription::<HeaveState>(topics::HEAVE.name, (topics::HEAVE.qos)()).map_err(err)?;
-    let mut summary = SummaryBuilder::new(cfg);
-    let mut record = Record::default();
+    // Kept so that an interrupted run is judged over its own last periods.
+    let mut samples: Vec<SummarySample> = Vec::new();
+    let mut sample = SummarySample::default();
     let mut first: Option<ahc_msgs::Time> = None;
     let (mut mode, mut last_progress) = (RegulatorStatus::MODE_OFF, Instant::now());
     let started = Instant::now();
@@ -129,25 +133,22 @@ async fn supervise(cfg: &ahc_core::config::Config, running: &mut [Running], out:
         tokio::select! {
             Some(e) = encoder.recv() => {
                 let t0 = *first.get_or_insert(e.msg.header.stamp);
-                record.t = e.msg.header.stamp.secs_since(t0);
-                record.truth.motor_speed = e.msg.motor_speed;
+                sample.t = e.msg.header.stamp.secs_since(t0);
+                sample.motor_speed = e.msg.motor_speed;
                 if let Some(p) = pressures.latest() {
-                    record.truth.outputs.p_motor_a = p.msg.p_a;
-                    record.truth.outputs.p_motor_b = p.msg.p_b;
+                    (sample.p_motor_a, sample.p_motor_b) = (p.msg.p_a, p.msg.p_b);
                 }
                 if let Some(s) = spool.latest() {
-                    record.truth.spool = s.msg.spool;
+                    sample.spool = s.msg.spool;
                 }
                 if let Some(h) = heave.latest() {
-                    record.heave.z = h.msg.heave;
-                    record.heave.rate = h.msg.heave_rate;
+                    sample.heave = h.msg.heave;
                 }
                 if let Some(t) = truth.latest() {
-                    record.deviation = t.msg.deviation;
-                    record.truth.outputs.motor_flow = t.msg.motor_flow;
+                    (sample.deviation, sample.motor_flow) = (t.msg.deviation, t.msg.motor_flow);
                 }
-                summary.add(&record);
-                if record.t >= cfg.sim.duration {
+                samples.push(sample);
+                if sample.t >= cfg.sim.duration {
                     break;
                 }
             }
@@ -167,7 +168,7 @@ async fn supervise(cfg: &ahc_core::config::Config, running: &mut [Running], out:
                     last_progress = Instant::now();
                     eprintln!(
                         "ahc launch: t {:6.1} / {:.1} s  deviation {:7.2} mm  mode {}  ({:.0} s elapsed)",
-                        record.t, cfg.sim.duration, record.deviation * 1e3, mode_name(mode), wall.elapsed().as_secs_f64()
+                        sample.t, cfg.sim.duration, sample.deviation * 1e3, mode_name(mode), wall.elapsed().as_secs_f64()
                     );
                 }
             }
@@ -176,6 +177,11 @@ async fn supervise(cfg: &ahc_core::config::Config, running: &mut [Running], out:
                 break;
             }
         }
+    }
+    let end = sample.t;
+    let mut summary = SummaryBuilder::with_window(cfg, (end - SummaryBuilder::window_length(cfg)).max(0.0), end);
+    for s in &samples {
+        summary.add_sample(s);
     }
     let s = summary.finish(Default::default());
     let mut lines = s.lines(Some(wall.elapsed().as_secs_f64()));

@@ -1,6 +1,6 @@
 //! The node suite over real DDS: the five processes on a private domain
-//! (loopback only), the closed loop compensating heave as the in-process
-//! simulation does, the valve driver going neutral when the regulator dies,
+//! (loopback only), the graph (nodes, topics, types), the closed loop
+//! compensating heave as the in-process simulation does, the valve driver going neutral when the regulator dies,
 //! and a clean stop.
 
 use ahc_msgs::{PayloadTruth, ValveCommand, ValveDrive};
@@ -147,6 +147,15 @@ fn suite_compensates_goes_neutral_without_regulator_and_stops_cleanly() {
         let truth = node.subscription::<PayloadTruth>(topics::TRUTH.name, (topics::TRUTH.qos)()).unwrap();
         let commands = node.subscription::<ValveCommand>(topics::VALVE_COMMAND.name, (topics::VALVE_COMMAND.qos)()).unwrap();
         let drives = node.subscription::<ValveDrive>(topics::VALVE_DRIVE.name, (topics::VALVE_DRIVE.qos)()).unwrap();
+        // The graph: the five nodes, and every suite topic with its type.
+        let expected: Vec<(String, &str)> = topics::ALL.iter().map(|t| (format!("/ahc/{}", t.name), t.type_name)).collect();
+        let complete = |g: &ahc_ros::GraphSnapshot| {
+            topics::NODES.iter().all(|n| g.has_node(&format!("/ahc/{n}")))
+                && expected.iter().all(|(name, ty)| g.topic_types(name) == [*ty])
+        };
+        if let Err(seen) = node.wait_for_graph(complete, Duration::from_secs(30)).await {
+            fail(format!("the graph lacks suite nodes or topics after 30 s; it holds:\n{seen}"));
+        }
         // The closed loop: the plant's ground truth for RUN simulated seconds.
         let mut deviation = Vec::new();
         let mut t0 = None;
