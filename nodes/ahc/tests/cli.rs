@@ -1,16 +1,10 @@
 //! The `ahc` command as a user runs it: every shipped case, the open-loop
 //! modes, the CSV, parameter errors and `ahc verify`.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().unwrap()
-}
-
-fn ahc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ahc")).args(args).current_dir(repo()).output().expect("ahc runs")
-}
+use common::{ahc, repo};
+use std::process::Output;
 
 fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()

@@ -1,16 +1,9 @@
 //! `ahc sim --out DIR` writes the logger's run directory, and `ahc plot`
 //! renders it again.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().unwrap()
-}
-
-fn ahc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ahc")).args(args).current_dir(repo()).output().expect("ahc runs")
-}
+use common::ahc;
 
 #[test]
 fn sim_out_writes_the_run_directory_and_plot_renders_it() {

@@ -2,31 +2,17 @@
 //! the valve driver's answer to NaN, out-of-range and good commands and to
 //! the emergency stop; the regulator holding position without heave.
 
+mod common;
+
 use ahc_msgs::{Header, RegulatorStatus, Time, ValveCommand, ValveDrive};
 use ahc_ros::msg::Bool;
 use ahc_ros::{DdsEnv, Node, RosArgs};
 use ahc_suite::topics;
-use std::path::{Path, PathBuf};
+use common::{bin_dir, private_domain, repo};
 use std::process::{Child, Command, Stdio};
 use std::time::Duration;
 
 const CASE: &str = "params/load_cases/rig_500kg_heave1.yaml";
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().unwrap()
-}
-
-fn bin_dir() -> PathBuf {
-    std::env::var_os("AHC_BIN_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_BIN_EXE_ahc")).parent().unwrap().to_path_buf())
-}
-
-/// A private ROS domain for one test (tests run in parallel: no process-wide variables).
-fn private_domain(salt: u32) -> u16 {
-    let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap().subsec_nanos();
-    100 + ((std::process::id().wrapping_mul(7919) ^ nanos ^ salt.wrapping_mul(104_729)) % 130) as u16
-}
 
 fn test_node(domain: u16) -> Node {
     let env = DdsEnv::from_lookup(|k| match k {

@@ -3,34 +3,21 @@
 //! compensating heave as the in-process simulation does, the valve driver going neutral when the regulator dies,
 //! and a clean stop.
 
+mod common;
+
 use ahc_msgs::{PayloadTruth, ValveCommand, ValveDrive};
 use ahc_ros::{Node, RosArgs, TimeExt};
 use ahc_suite::topics;
+use common::{ahc, bin_dir, private_domain, repo};
 use nix::sys::signal::{kill, Signal};
 use nix::unistd::Pid;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 const CASE: &str = "params/load_cases/rig_500kg_heave1.yaml";
 /// Simulated seconds before the regulator is killed; the RMS window is the last two periods.
 const RUN: f64 = 25.0;
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().unwrap()
-}
-
-fn bin_dir() -> PathBuf {
-    std::env::var_os("AHC_BIN_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_BIN_EXE_ahc")).parent().unwrap().to_path_buf())
-}
-
-/// A private ROS domain for this test run.
-fn domain() -> u16 {
-    let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap().subsec_nanos();
-    100 + ((std::process::id() ^ nanos) % 130) as u16
-}
 
 struct Suite {
     children: Vec<(&'static str, Child)>,
@@ -110,11 +97,7 @@ fn rms(samples: &[(f64, f64)], from: f64, to: f64) -> f64 {
 }
 
 fn sim_rms_mm() -> f64 {
-    let o = Command::new(env!("CARGO_BIN_EXE_ahc"))
-        .args(["sim", CASE, "--duration", &RUN.to_string()])
-        .current_dir(repo())
-        .output()
-        .unwrap();
+    let o = ahc(&["sim", CASE, "--duration", &RUN.to_string()]);
     let out = String::from_utf8_lossy(&o.stdout);
     let line = out.lines().find(|l| l.contains("RMS deviation")).unwrap();
     line.split_whitespace().rev().nth(1).unwrap().parse().unwrap()
@@ -122,7 +105,7 @@ fn sim_rms_mm() -> f64 {
 
 #[test]
 fn suite_compensates_goes_neutral_without_regulator_and_stops_cleanly() {
-    let domain = domain();
+    let domain = private_domain(0);
     std::env::set_var("ROS_DOMAIN_ID", domain.to_string());
     std::env::set_var("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST");
     let out = std::env::temp_dir().join(format!("ahc-suite-{}", std::process::id()));
