@@ -2,7 +2,8 @@
 //! case with Heave 2 (heave in the PLC only, so the plant's deviation is the
 //! hook against the heave the suite received), its heave from a recorded raw
 //! TSS1 stream, from a CSV record, and from a live `#KMB` MRU over UDP
-//! loopback (`ahc-mru-emit`). The sample files and the emitter carry 1 m at
+//! loopback (`ahc-mru-emit`); and on a vessel (the sheave moving with the
+//! heave a live `$PSXN` MRU measures). The sample files and the emitter carry 1 m at
 //! 0.2 Hz while the case's own sea is set to 0.3 m, so the recording tells
 //! which heave the suite ran on. The logger's recording must show that heave
 //! and the regulator compensating it as `ahc sim` does the same heave.
@@ -39,6 +40,18 @@ impl Drop for Emitter {
     }
 }
 
+/// `ahc-mru-emit` sending `format` over UDP loopback; the port it sends to.
+fn live_mru(format: &str) -> (Emitter, u16) {
+    let port = std::net::UdpSocket::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port();
+    let child = Command::new(bin_dir().join("ahc-mru-emit"))
+        .args(["--format", format, "--udp", &format!("127.0.0.1:{port}"), "--duration", "60"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("ahc-mru-emit starts");
+    (Emitter(child), port)
+}
+
 /// `ahc launch` with these `--set`s on a private domain; returns the run directory.
 fn launch(name: &str, sets: &[String]) -> PathBuf {
     let out = std::env::temp_dir().join(format!("ahc-source-{name}-{}", std::process::id()));
@@ -66,8 +79,10 @@ fn node_log(out: &Path, node: &str) -> String {
 }
 
 /// The in-process RMS deviation, mm, of the case on its Heave 2 (1 m, 0.2 Hz).
-fn sim_rms_mm() -> f64 {
-    let o = ahc(&["sim", CASE, "--duration", DURATION, "--set", TRANSFER]);
+fn sim_rms_mm(sets: &[&str]) -> f64 {
+    let mut args = vec!["sim", CASE, "--duration", DURATION, "--set", TRANSFER];
+    args.extend(sets.iter().flat_map(|s| ["--set", s]));
+    let o = ahc(&args);
     let out = String::from_utf8_lossy(&o.stdout);
     let line = out.lines().find(|l| l.contains("RMS deviation")).unwrap();
     line.split_whitespace().rev().nth(1).unwrap().parse().unwrap()
@@ -75,7 +90,7 @@ fn sim_rms_mm() -> f64 {
 
 /// The recording shows the source's heave (1 m, not the case's 0.3 m), every
 /// heave message, and the rig compensating it within 25 % of `ahc sim`.
-fn check_recording(name: &str, out: &Path, rate: f64) {
+fn check_recording(name: &str, out: &Path, rate: f64, sim_sets: &[&str]) {
     let rec = out.join("recording");
     let text = std::fs::read_to_string(rec.join("summary.json"))
         .unwrap_or_else(|e| panic!("{name}: no summary.json in {}: {e}\n{}", rec.display(), node_log(out, "logger")));
@@ -88,7 +103,7 @@ fn check_recording(name: &str, out: &Path, rate: f64) {
     assert_eq!(heave["lost"].as_f64(), Some(0.0), "{name}: heave messages lost: {heave}");
     let amplitude = num("heave_amplitude_mm");
     assert!((amplitude - 1000.0).abs() < 30.0, "{name}: heave amplitude {amplitude:.1} mm, the source's is 1000 mm");
-    let (rms, ratio, sim) = (num("rms_deviation_mm"), num("compensation_ratio"), sim_rms_mm());
+    let (rms, ratio, sim) = (num("rms_deviation_mm"), num("compensation_ratio"), sim_rms_mm(sim_sets));
     println!("{name}: RMS deviation {rms:.1} mm (ahc sim {sim:.1} mm), compensation ratio {ratio:.3}");
     assert!(ratio > 0.85, "{name}: compensation ratio {ratio:.3}, expected above 0.85\n{}", node_log(out, "mru"));
     assert!(
@@ -103,7 +118,7 @@ fn a_recorded_tss1_stream_drives_the_suite() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let sets = ["mru.source=file", "mru.format=tss1", "mru.rate=50", "mru.replay_loop=true"].map(String::from);
     let out = launch("tss1", &[&sets[..], &[format!("mru.file={}", data_file("heave2_tss1.txt"))]].concat());
-    check_recording("tss1 file", &out, 50.0);
+    check_recording("tss1 file", &out, 50.0, &[]);
 }
 
 #[test]
@@ -112,22 +127,24 @@ fn a_csv_record_drives_the_suite() {
     let sets =
         ["mru.source=csv".to_string(), "mru.replay_loop=true".into(), format!("mru.file={}", data_file("heave2.csv"))];
     let out = launch("csv", &sets);
-    check_recording("csv", &out, 50.0);
+    check_recording("csv", &out, 50.0, &[]);
 }
 
 #[test]
 fn a_live_kmb_mru_over_udp_drives_the_suite() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let port = std::net::UdpSocket::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port();
-    let _mru = Emitter(
-        Command::new(bin_dir().join("ahc-mru-emit"))
-            .args(["--format", "kmb", "--udp", &format!("127.0.0.1:{port}"), "--duration", "60"])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("ahc-mru-emit starts"),
-    );
+    let (_mru, port) = live_mru("kmb");
     let sets = ["mru.source=udp".to_string(), "mru.format=kmb".into(), format!("mru.port={port}")];
     let out = launch("udp", &sets);
-    check_recording("kmb over udp", &out, 100.0);
+    check_recording("kmb over udp", &out, 100.0, &[]);
+}
+
+#[test]
+fn a_live_psxn_mru_moves_the_vessel_of_the_suite() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let (_mru, port) = live_mru("psxn");
+    let vessel = "heave.application=vessel";
+    let sets = [vessel.to_string(), "mru.source=udp".into(), "mru.format=psxn".into(), format!("mru.port={port}")];
+    let out = launch("vessel", &sets);
+    check_recording("psxn over udp, vessel", &out, 100.0, &[vessel]);
 }

@@ -6,7 +6,7 @@
 
 mod latency;
 
-use ahc_core::heave::Application;
+use ahc_core::heave::{Application, HeaveSample, MruSource};
 use ahc_core::plant::valve::ElectricalSignal;
 use ahc_core::plant::Plant;
 use ahc_msgs::{Encoder, HeaveState, PayloadTruth, RigPressures, SpoolFeedback, Time, ValveDrive};
@@ -19,8 +19,9 @@ use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-/// Parameters the plant declares: the whole physical model, and the valve's
-/// electrical interface that the driver shares.
+/// Parameters the plant declares: the whole physical model, the valve's
+/// electrical interface that the driver shares, and the vessel's motion at
+/// the crane tip that the MRU node shares.
 const SECTIONS: &[&str] = &[
     "model",
     "gravity",
@@ -41,6 +42,9 @@ const SECTIONS: &[&str] = &[
     "driver.d3fp_input",
     "driver.pves_supply_voltage",
     "sim.start_time",
+    "mru.source",
+    "mru.rao.",
+    "mru.lever_arm.",
 ];
 
 /// At most this many periods are caught up after a stall.
@@ -91,17 +95,21 @@ fn simulate(shell: shell::Shell, stop: &AtomicBool) -> Result<(), String> {
     let mut last_drive: Option<f64> = None;
     let mut valve_live = false;
     let mut heave_z = 0.0;
+    // A real or replayed MRU on a vessel: the sheave moves with the heave
+    // the suite measures, not with the plant's own sea.
+    let follow_mru = cfg.heave.application == Application::Vessel && cfg.mru.source != MruSource::Simulated;
     let mut seq = [Sequence::default(); 4];
     let mut latency = Latency::default();
     let mut ticker = Ticker::new(cfg.plant.sensor_rate);
     let mut tick: u64 = 0;
     ros_info!(
         node.logger(),
-        "plant up: {} valve, {} kg, {:.0} Hz sensors{}",
+        "plant up: {} valve, {} kg, {:.0} Hz sensors{}{}",
         format!("{:?}", cfg.valve.kind).to_lowercase(),
         cfg.payload.mass,
         cfg.plant.sensor_rate,
-        if sim_time { ", publishing /clock" } else { "" }
+        if sim_time { ", publishing /clock" } else { "" },
+        if follow_mru { ", the vessel moving with the measured heave" } else { "" }
     );
     while !stop.load(Ordering::Acquire) {
         let periods = ticker.wait().min(MAX_CATCH_UP);
@@ -140,6 +148,9 @@ fn simulate(shell: shell::Shell, stop: &AtomicBool) -> Result<(), String> {
         }
         if let Some(h) = heave.latest() {
             heave_z = h.msg.heave;
+            if follow_mru && h.msg.valid {
+                plant.follow_heave(HeaveSample { z: h.msg.heave, rate: h.msg.heave_rate, accel: h.msg.heave_accel });
+            }
         }
         let stamp_now = stamp(node, sim_time, plant.time());
         if let Some(c) = &clock {

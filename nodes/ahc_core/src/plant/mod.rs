@@ -46,6 +46,10 @@ pub struct Truth {
     pub outputs: WinchOutputs,
 }
 
+/// How far a followed heave sample is carried forward, s (ten samples of a
+/// 100 Hz MRU; beyond it the vessel's motion is unknown).
+pub const MAX_HEAVE_EXTRAPOLATION: f64 = 0.1;
+
 /// The plant: read its sensors, write the valve signal, advance in time.
 #[derive(Debug, Clone)]
 pub struct Plant {
@@ -64,6 +68,9 @@ pub struct Plant {
     vessel: Option<(VesselMotion, HeaveSample)>,
     /// The sea's time at the plant's t = 0, s.
     sea_offset: f64,
+    /// A measured crane-tip heave that replaces the sea (a real or
+    /// replayed MRU), and the plant time it holds for, s.
+    followed: Option<(HeaveSample, f64)>,
     rest_z: f64,
     /// The model's outputs at the current state, kept up to date.
     outputs: WinchOutputs,
@@ -111,6 +118,7 @@ impl Plant {
             solver,
             vessel,
             sea_offset: 0.0,
+            followed: None,
             outputs: WinchOutputs::default(),
         };
         plant.refresh();
@@ -154,6 +162,14 @@ impl Plant {
         }
     }
 
+    /// Moves the vessel (vessel application) with this measured heave from
+    /// now on instead of the sea of `heave.*`: each interval runs from where
+    /// the last one ended to the newest sample carried forward by its rate
+    /// and acceleration (at most [`MAX_HEAVE_EXTRAPOLATION`]).
+    pub fn follow_heave(&mut self, heave: HeaveSample) {
+        self.followed = Some((heave, self.t));
+    }
+
     /// Holds the valve's electrical input until the next write.
     pub fn write(&mut self, signal: &ElectricalSignal) {
         self.spool_reference = self.winch.valve.reference(signal);
@@ -178,7 +194,17 @@ impl Plant {
     /// The spool's and the vessel's motion over the next `dt`, as the model sees them.
     fn begin_interval(&mut self, dt: f64) {
         if let Some((vessel, start)) = &mut self.vessel {
-            let end = vessel.sample(self.t + self.sea_offset + dt).tip;
+            let end = match self.followed {
+                Some((h, at)) => {
+                    let ahead = (self.t + dt - at).min(MAX_HEAVE_EXTRAPOLATION);
+                    HeaveSample {
+                        z: h.z + h.rate * ahead + 0.5 * h.accel * ahead * ahead,
+                        rate: h.rate + h.accel * ahead,
+                        accel: h.accel,
+                    }
+                }
+                None => vessel.sample(self.t + self.sea_offset + dt).tip,
+            };
             self.winch.heave = Some(HeaveSegment::new(self.t, dt, *start, end));
             *start = end;
         }
@@ -276,6 +302,28 @@ mod tests {
         println!("Rosenbrock vs RK4: pressure {:.5} bar, payload {:.6} mm", dp / 1e5, dz * 1e3);
         assert!(fast.truth().motor_speed.abs() > 1.0, "the run must move the winch");
         assert!(dp < 1e4 && dz < 1e-5, "pressure {:.4} bar, payload {:.5} mm from RK4", dp / 1e5, dz * 1e3);
+    }
+
+    #[test]
+    fn a_followed_heave_replaces_the_sea_continuously() {
+        let mut cfg = Config::default();
+        cfg.heave.application = Application::Vessel;
+        cfg.heave.kind = HeaveKind::Sine;
+        let mut plant = Plant::new(&cfg).unwrap();
+        plant.follow_heave(HeaveSample { z: 0.2, rate: 0.5, accel: 0.0 });
+        plant.advance(1e-3).unwrap();
+        // The first interval runs from the sea's heave at 0 to the sample, 1 ms on.
+        let first = plant.truth().outputs.heave;
+        assert!((first - 0.2005).abs() < 1e-9, "{first}");
+        for _ in 0..9 {
+            plant.advance(1e-3).unwrap();
+        }
+        assert!((plant.truth().outputs.heave - 0.205).abs() < 1e-9, "carried by its rate");
+        for _ in 0..500 {
+            plant.advance(1e-3).unwrap();
+        }
+        let held = 0.2 + 0.5 * MAX_HEAVE_EXTRAPOLATION;
+        assert!((plant.truth().outputs.heave - held).abs() < 1e-9, "no further than the extrapolation limit");
     }
 
     #[test]
