@@ -119,14 +119,14 @@ impl Simulation {
         r.measured = self.plant.read();
         let (heave, measured) = (r.heave, r.measured);
         if self.tick % self.mru_every == 0 {
-            let m = self.mru.sample(t);
-            self.mru_held = HeaveInput {
-                z: m.heave.z,
-                rate: Some(m.heave.rate),
-                accel: Some(m.heave.accel),
-                valid: m.valid,
-                stamp: t,
+            // An ideal MRU reports the heave as it is: no need to sample it twice.
+            let (m, valid) = if self.mru.is_ideal() {
+                (heave, true)
+            } else {
+                let m = self.mru.sample(t);
+                (m.heave, m.valid)
             };
+            self.mru_held = HeaveInput { z: m.z, rate: Some(m.rate), accel: Some(m.accel), valid, stamp: t };
         }
         let input = RegulatorInput {
             heave: Some(self.mru_held),

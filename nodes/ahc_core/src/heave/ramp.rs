@@ -18,15 +18,19 @@ impl Ramp {
             return (1.0, 0.0, 0.0);
         }
         let t = t.max(0.0);
-        let x = 2.0 * PI * t / d;
-        ((t - d / (2.0 * PI) * x.sin()) / d, (1.0 - x.cos()) / d, 2.0 * PI / (d * d) * x.sin())
+        let (sin, cos) = (2.0 * PI * t / d).sin_cos();
+        ((t - d / (2.0 * PI) * sin) / d, (1.0 - cos) / d, 2.0 * PI / (d * d) * sin)
     }
 
     /// Applies the ramp to a motion s(t) with rates: z = R s and its derivatives
     /// by the product rule. (The Appendix's acceleration drops the factor 2 on
     /// the R' s' term; this is the exact derivative, thesis-decisions.)
     pub fn apply(&self, t: f64, s: f64, s_rate: f64, s_accel: f64) -> super::HeaveSample {
-        let (r, dr, ddr) = self.at(t);
+        Self::apply_at(self.at(t), s, s_rate, s_accel)
+    }
+
+    /// [`Ramp::apply`] with the ramp's (R, dR/dt, d2R/dt2) already evaluated.
+    pub fn apply_at((r, dr, ddr): (f64, f64, f64), s: f64, s_rate: f64, s_accel: f64) -> super::HeaveSample {
         super::HeaveSample { z: r * s, rate: dr * s + r * s_rate, accel: ddr * s + 2.0 * dr * s_rate + r * s_accel }
     }
 }

@@ -114,13 +114,18 @@ impl LeverArm {
 
     /// How far the tip rises for roll and pitch, m.
     pub fn offset(&self, roll: f64, pitch: f64) -> f64 {
-        let (sp, cp) = pitch.sin_cos();
-        let (sr, cr) = roll.sin_cos();
+        self.offset_of(pitch.sin_cos(), roll.sin_cos())
+    }
+
+    fn offset_of(&self, (sp, cp): (f64, f64), (sr, cr): (f64, f64)) -> f64 {
         self.x * sp + self.y * cp * sr + self.z * (cp * cr - 1.0)
     }
 
     /// The tip's motion from the motion at the reference point and the angles.
     pub fn tip(&self, at_reference: HeaveSample, roll: Angle, pitch: Angle) -> HeaveSample {
+        if self.is_zero() {
+            return at_reference;
+        }
         let (x, y, z) = (self.x, self.y, self.z);
         let (sp, cp) = pitch.value.sin_cos();
         let (sr, cr) = roll.value.sin_cos();
@@ -131,7 +136,7 @@ impl LeverArm {
         let f_pr = -y * sp * cr + z * sp * sr;
         let (pr, rr) = (pitch.rate, roll.rate);
         HeaveSample {
-            z: at_reference.z + self.offset(roll.value, pitch.value),
+            z: at_reference.z + self.offset_of((sp, cp), (sr, cr)),
             rate: at_reference.rate + f_p * pr + f_r * rr,
             accel: at_reference.accel
                 + f_p * pitch.accel
@@ -196,7 +201,9 @@ impl VesselMotion {
         rao.validate()?;
         lever_arm.validate()?;
         let (parts, ramp) = sea_components(sea);
+        // No gain, no harmonics: a closed loop samples this every tick.
         let slope = |gain: f64| {
+            let parts = if gain == 0.0 { &[][..] } else { &parts[..] };
             Harmonics::new(parts.iter().map(|&(a, w, phi)| (gain * a * w * w / GRAVITY, w, phi + PI / 2.0)))
         };
         Ok(VesselMotion {
@@ -212,14 +219,15 @@ impl VesselMotion {
     }
 
     pub fn sample(&mut self, t: f64) -> VesselSample {
-        let ramped = |h: &mut Harmonics, ramp: &Ramp| {
+        let ramp = self.ramp.at(t);
+        let ramped = |h: &mut Harmonics| {
             let (v, r, a) = h.sample(t);
-            ramp.apply(t, v, r, a)
+            Ramp::apply_at(ramp, v, r, a)
         };
-        let centre = ramped(&mut self.heave, &self.ramp);
+        let centre = ramped(&mut self.heave);
         let angle = |s: HeaveSample| Angle { value: s.z, rate: s.rate, accel: s.accel };
-        let roll = angle(ramped(&mut self.roll, &self.ramp));
-        let pitch = angle(ramped(&mut self.pitch, &self.ramp));
+        let roll = angle(ramped(&mut self.roll));
+        let pitch = angle(ramped(&mut self.pitch));
         VesselSample { centre, tip: self.lever_arm.tip(centre, roll, pitch), roll, pitch }
     }
 }

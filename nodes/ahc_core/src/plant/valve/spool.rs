@@ -146,10 +146,12 @@ impl SpoolSegment {
                 if tau == 0.0 {
                     return start;
                 }
-                // The solver's stage offsets differ from the precomputed ones by round-off.
+                // The solver's stage offsets differ from the precomputed ones
+                // by the round-off of t0 + offset - t0, which grows with t.
+                let round_off = 1e-12 * tau.abs() + 8.0 * f64::EPSILON * t.abs();
                 let phi = known
                     .iter()
-                    .find(|(k, _)| (tau - k).abs() <= 1e-12 * k.abs())
+                    .find(|(k, _)| (tau - k).abs() <= round_off)
                     .map_or_else(|| transition(w0, zeta, tau), |(_, phi)| *phi);
                 let e0 = start.x - reference;
                 SpoolState { x: reference + phi[0] * e0 + phi[1] * start.v, v: phi[2] * e0 + phi[3] * start.v }
