@@ -47,6 +47,9 @@ impl Harmonics {
 
     /// (value, rate, acceleration) at time t.
     pub fn sample(&mut self, t: f64) -> (f64, f64, f64) {
+        if self.omega.is_empty() {
+            return (0.0, 0.0, 0.0);
+        }
         let dt = t - self.last_t;
         let sequential = (dt - self.step).abs() <= 1e-12 * dt.abs().max(1.0) && self.steps_since_exact < RESYNC_STEPS;
         if sequential {
