@@ -118,7 +118,7 @@ impl Simulation {
         r.heave = self.heave.sample(t).tip;
         r.measured = self.plant.read();
         let (heave, measured) = (r.heave, r.measured);
-        if self.tick % self.mru_every == 0 {
+        if self.tick.is_multiple_of(self.mru_every) {
             // An ideal MRU reports the heave as it is: no need to sample it twice.
             let (m, valid) = if self.mru.is_ideal() {
                 (heave, true)

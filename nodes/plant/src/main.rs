@@ -167,7 +167,7 @@ fn simulate(shell: shell::Shell, stop: &AtomicBool) -> Result<(), String> {
             ros_error!(node.logger(), "{e}");
         }
         latency.published += 1;
-        if tick % truth_every == 0 {
+        if tick.is_multiple_of(truth_every) {
             let t = plant.truth();
             let (deviation, applied) = match cfg.heave.application {
                 Application::Vessel => (t.displacement, t.outputs.heave),

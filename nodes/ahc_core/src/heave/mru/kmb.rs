@@ -126,31 +126,9 @@ pub fn parse(frame: &[u8]) -> Result<Kmb, FrameError> {
     let mut k = Kmb { version, seconds: r.u32(), nanoseconds: r.u32(), status: r.u32(), ..Kmb::default() };
     k.latitude = r.f64();
     k.longitude = r.f64();
-    let mut f = [0f32; 21];
-    f.iter_mut().for_each(|v| *v = r.f32());
-    [
-        k.ellipsoid_height,
-        k.roll,
-        k.pitch,
-        k.heading,
-        k.heave_down,
-        k.roll_rate,
-        k.pitch_rate,
-        k.yaw_rate,
-        k.north_velocity,
-        k.east_velocity,
-        k.down_velocity,
-        k.latitude_error,
-        k.longitude_error,
-        k.height_error,
-        k.roll_error,
-        k.pitch_error,
-        k.heading_error,
-        k.heave_error,
-        k.north_accel,
-        k.east_accel,
-        k.down_accel,
-    ] = f;
+    for v in k.f32_fields() {
+        *v = r.f32();
+    }
     if declared >= LEN_FULL {
         k.delayed_heave = Some((r.u32(), r.u32(), r.f32()));
     }
@@ -179,6 +157,34 @@ fn quality(status: u32, bit: u32) -> Quality {
 }
 
 impl Kmb {
+    /// The 21 `f32` fields in their order in the frame, after latitude and longitude.
+    fn f32_fields(&mut self) -> [&mut f32; 21] {
+        let k = self;
+        [
+            &mut k.ellipsoid_height,
+            &mut k.roll,
+            &mut k.pitch,
+            &mut k.heading,
+            &mut k.heave_down,
+            &mut k.roll_rate,
+            &mut k.pitch_rate,
+            &mut k.yaw_rate,
+            &mut k.north_velocity,
+            &mut k.east_velocity,
+            &mut k.down_velocity,
+            &mut k.latitude_error,
+            &mut k.longitude_error,
+            &mut k.height_error,
+            &mut k.roll_error,
+            &mut k.pitch_error,
+            &mut k.heading_error,
+            &mut k.heave_error,
+            &mut k.north_accel,
+            &mut k.east_accel,
+            &mut k.down_accel,
+        ]
+    }
+
     /// The sample in the suite's convention (heave, rate and acceleration up).
     /// Values a vessel cannot have are errors even when flagged invalid, as
     /// they mean a corrupt frame (the format has no checksum).
@@ -227,29 +233,8 @@ pub fn encode(k: &Kmb) -> Vec<u8> {
     }
     b.extend_from_slice(&k.latitude.to_le_bytes());
     b.extend_from_slice(&k.longitude.to_le_bytes());
-    for v in [
-        k.ellipsoid_height,
-        k.roll,
-        k.pitch,
-        k.heading,
-        k.heave_down,
-        k.roll_rate,
-        k.pitch_rate,
-        k.yaw_rate,
-        k.north_velocity,
-        k.east_velocity,
-        k.down_velocity,
-        k.latitude_error,
-        k.longitude_error,
-        k.height_error,
-        k.roll_error,
-        k.pitch_error,
-        k.heading_error,
-        k.heave_error,
-        k.north_accel,
-        k.east_accel,
-        k.down_accel,
-    ] {
+    let mut fields = *k;
+    for v in fields.f32_fields() {
         b.extend_from_slice(&v.to_le_bytes());
     }
     if let Some((s, ns, h)) = k.delayed_heave {
