@@ -96,7 +96,10 @@ fn simulate(shell: shell::Shell, stop: &AtomicBool) -> Result<(), String> {
     let mut valve_live = false;
     let mut heave_z = 0.0;
     // A real or replayed MRU on a vessel: the sheave moves with the heave
-    // the suite measures, not with the plant's own sea.
+    // the suite measures, not with the plant's own sea. (With
+    // mru.prediction on, that is the predicted heave: the plant then runs
+    // ahead of the record by the horizon, and a study of the delay itself
+    // belongs in ahc sim with the simulated MRU.)
     let follow_mru = cfg.heave.application == Application::Vessel && cfg.mru.source != MruSource::Simulated;
     let mut seq = [Sequence::default(); 4];
     let mut latency = Latency::default();
