@@ -382,8 +382,12 @@ impl Regulator {
                 let HeaveMotion { z, rate, accel, ffw_rate } = self.heave_motion(t, dt, &h);
                 if let Some(held) = self.held_setpoint.take() {
                     self.offset = held + z;
-                } else if self.p.transfer_time > 0.0 {
+                } else if self.p.transfer_time > 0.0 && self.offset != 0.0 {
+                    // Below a nanometre the transfer is over (and exp is not free at 1 kHz).
                     self.offset *= (-dt / self.p.transfer_time).exp();
+                    if self.offset.abs() < 1e-9 {
+                        self.offset = 0.0;
+                    }
                 }
                 let v_req = -ffw_rate;
                 let a_req = -accel;
