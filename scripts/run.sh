@@ -13,4 +13,4 @@ if [[ $# -gt 0 && "$1" != --* ]]; then
     case_file="$1"
     shift
 fi
-exec target/release/ahc launch "$case_file" "$@"
+exec "${CARGO_TARGET_DIR:-target}/release/ahc" launch "$case_file" "$@"
