@@ -162,6 +162,13 @@ fn bad_parameters_are_named_and_refused() {
     assert!(stderr(&o).contains("`drum.layers`") && stderr(&o).contains("integer"), "{}", stderr(&o));
     let o = ahc(&["sim", "params/load_cases/rig_500kg_heave1.yaml", "--set", "payload.mass=-5"]);
     assert!(stderr(&o).contains("payload.mass") && stderr(&o).contains("positive"), "{}", stderr(&o));
+    let o = ahc(&["sim", "params/load_cases/rig_500kg_heave1.yaml", "--set", "heave.kind=swell"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("`heave.kind` = swell") && stderr(&o).contains("`sine`, `jonswap`, `none`"),
+        "a value out of a set names the parameter and the set: {}",
+        stderr(&o)
+    );
     let dir = std::env::temp_dir().join(format!("ahc-bad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let bad = dir.join("bad.yaml");

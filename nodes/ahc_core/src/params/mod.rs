@@ -72,8 +72,13 @@ pub trait Configuration: Serialize + DeserializeOwned + Default {
                 merged.insert(name.clone(), coerced);
             }
         }
-        let config: Self = serde_yaml::from_value(nest(&merged))
-            .map_err(|e| ParamError::File { origin: "merged parameters".into(), reason: e.to_string() })?;
+        // Names and types are checked above; what is left is a value out of
+        // a set (an enum's variants), named here by its dotted path.
+        let config: Self = serde_path_to_error::deserialize(nest(&merged)).map_err(|e| {
+            let name = e.path().to_string();
+            let value = merged.get(&name).map_or_else(|| "?".into(), |v| v.to_string());
+            ParamError::Invalid { name, value, reason: e.into_inner().to_string() }
+        })?;
         config.validate()?;
         Ok(config)
     }
