@@ -13,7 +13,17 @@ use std::process::ExitCode;
 /// to wake on each message: it cut the loop's latency by ~15 %), the node's work,
 /// and an exit code with the error on stderr (2) when it fails.
 pub fn main<F: Future<Output = Result<(), String>>>(binary: &str, work: impl FnOnce() -> F) -> ExitCode {
-    let rt = match tokio::runtime::Builder::new_current_thread().enable_all().build() {
+    main_on(binary, tokio::runtime::Builder::new_current_thread().enable_all().build(), work)
+}
+
+/// [`main`] on a runtime the node builds itself (the MRU node runs on
+/// two worker threads).
+pub fn main_on<F: Future<Output = Result<(), String>>>(
+    binary: &str,
+    runtime: std::io::Result<tokio::runtime::Runtime>,
+    work: impl FnOnce() -> F,
+) -> ExitCode {
+    let rt = match runtime {
         Ok(rt) => rt,
         Err(e) => {
             eprintln!("{binary}: cannot start the tokio runtime: {e}");

@@ -26,20 +26,8 @@ use std::time::Duration;
 use tokio::sync::mpsc;
 
 fn main() -> ExitCode {
-    let rt = match tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build() {
-        Ok(rt) => rt,
-        Err(e) => {
-            eprintln!("ahc-mru: cannot start the runtime: {e}");
-            return ExitCode::from(2);
-        }
-    };
-    match rt.block_on(run()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("ahc-mru: {e}");
-            ExitCode::from(2)
-        }
-    }
+    let runtime = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build();
+    shell::main_on("ahc-mru", runtime, run)
 }
 
 /// What reaches the main loop from a source.
