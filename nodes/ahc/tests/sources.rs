@@ -13,7 +13,7 @@
 
 mod common;
 
-use common::{ahc, bin_dir, private_domain, repo};
+use common::{bin_dir, private_domain, repo, sim_rms_mm};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::sync::Mutex;
@@ -79,13 +79,10 @@ fn node_log(out: &Path, node: &str) -> String {
 }
 
 /// The in-process RMS deviation, mm, of the case on its Heave 2 (1 m, 0.2 Hz).
-fn sim_rms_mm(sets: &[&str]) -> f64 {
-    let mut args = vec!["sim", CASE, "--duration", DURATION, "--set", TRANSFER];
+fn in_process_rms_mm(sets: &[&str]) -> f64 {
+    let mut args = vec![CASE, "--duration", DURATION, "--set", TRANSFER];
     args.extend(sets.iter().flat_map(|s| ["--set", s]));
-    let o = ahc(&args);
-    let out = String::from_utf8_lossy(&o.stdout);
-    let line = out.lines().find(|l| l.contains("RMS deviation")).unwrap();
-    line.split_whitespace().rev().nth(1).unwrap().parse().unwrap()
+    sim_rms_mm(&args)
 }
 
 /// The recording shows the source's heave (1 m, not the case's 0.3 m), every
@@ -103,7 +100,7 @@ fn check_recording(name: &str, out: &Path, rate: f64, sim_sets: &[&str]) {
     assert_eq!(heave["lost"].as_f64(), Some(0.0), "{name}: heave messages lost: {heave}");
     let amplitude = num("heave_amplitude_mm");
     assert!((amplitude - 1000.0).abs() < 30.0, "{name}: heave amplitude {amplitude:.1} mm, the source's is 1000 mm");
-    let (rms, ratio, sim) = (num("rms_deviation_mm"), num("compensation_ratio"), sim_rms_mm(sim_sets));
+    let (rms, ratio, sim) = (num("rms_deviation_mm"), num("compensation_ratio"), in_process_rms_mm(sim_sets));
     println!("{name}: RMS deviation {rms:.1} mm (ahc sim {sim:.1} mm), compensation ratio {ratio:.3}");
     assert!(ratio > 0.85, "{name}: compensation ratio {ratio:.3}, expected above 0.85\n{}", node_log(out, "mru"));
     assert!(

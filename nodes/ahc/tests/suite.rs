@@ -8,7 +8,7 @@ mod common;
 use ahc_msgs::{PayloadTruth, ValveCommand, ValveDrive};
 use ahc_ros::{Node, RosArgs, TimeExt};
 use ahc_suite::topics;
-use common::{ahc, bin_dir, private_domain, repo};
+use common::{bin_dir, private_domain, repo, sim_rms_mm};
 use nix::sys::signal::{kill, Signal};
 use nix::unistd::Pid;
 use std::path::Path;
@@ -96,13 +96,6 @@ fn rms(samples: &[(f64, f64)], from: f64, to: f64) -> f64 {
     (w.iter().sum::<f64>() / w.len() as f64).sqrt()
 }
 
-fn sim_rms_mm() -> f64 {
-    let o = ahc(&["sim", CASE, "--duration", &RUN.to_string()]);
-    let out = String::from_utf8_lossy(&o.stdout);
-    let line = out.lines().find(|l| l.contains("RMS deviation")).unwrap();
-    line.split_whitespace().rev().nth(1).unwrap().parse().unwrap()
-}
-
 #[test]
 fn suite_compensates_goes_neutral_without_regulator_and_stops_cleanly() {
     let domain = private_domain(0);
@@ -181,7 +174,7 @@ fn suite_compensates_goes_neutral_without_regulator_and_stops_cleanly() {
     let codes = suite.stop();
 
     let dds = rms(&deviation, RUN - 20.0, RUN) * 1e3;
-    let sim = sim_rms_mm();
+    let sim = sim_rms_mm(&[CASE, "--duration", &RUN.to_string()]);
     assert!(
         (dds - sim).abs() <= 0.2 * sim,
         "RMS deviation over DDS {dds:.2} mm against {sim:.2} mm in ahc sim (limit 20 %)"

@@ -22,6 +22,16 @@ pub fn ahc(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_ahc")).args(args).current_dir(repo()).output().expect("ahc runs")
 }
 
+/// The RMS deviation, mm, that `ahc sim ARGS` prints.
+pub fn sim_rms_mm(args: &[&str]) -> f64 {
+    let mut all = vec!["sim"];
+    all.extend_from_slice(args);
+    let o = ahc(&all);
+    let out = String::from_utf8_lossy(&o.stdout);
+    let line = out.lines().find(|l| l.contains("RMS deviation")).unwrap_or_else(|| panic!("ahc {all:?}:\n{out}"));
+    line.split_whitespace().rev().nth(1).unwrap().parse().unwrap()
+}
+
 /// A ROS domain for one test, 100..230, different for tests that run at the
 /// same time (tests run in parallel: no process-wide variables).
 pub fn private_domain(salt: u32) -> u16 {
