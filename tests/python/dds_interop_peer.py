@@ -22,6 +22,9 @@ participant) that does one thing and prints one JSON line (times are wall clock,
         The suite's e-stop from a fresh process: a default-QoS publisher on NAMESPACE/estop and a
         reader of NAMESPACE/driver/status; once both match, publishes true, waits for the
         acknowledgement (estop_engaged), publishes false, waits for it to clear; reports the times.
+    dds_interop_peer.py latejoin TOPIC SECS
+        A late joiner of a latched std_msgs/Float64 topic (reliable, transient local) with a reader
+        history of 10: reports its subscription's creation time and every (arrival, data) in SECS s.
 
 ROS_DOMAIN_ID and ROS_AUTOMATIC_DISCOVERY_RANGE come from the environment.
 """
@@ -254,6 +257,23 @@ def estop(namespace):
     node.destroy_node()
 
 
+def latejoin(topic, secs):
+    """A late joiner of a latched topic, with a reader deeper than the writer's history (keep last 1)."""
+    from std_msgs.msg import Float64
+
+    node = rclpy.create_node("dds_interop_latejoin_%d" % os.getpid())
+    got = []
+    deep = QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    created = time.time()
+    node.create_subscription(Float64, topic, lambda m: got.append((time.time(), int(m.data))), deep)
+    end = time.monotonic() + secs
+    while time.monotonic() < end:
+        rclpy.spin_once(node, timeout_sec=0.01)
+    emit(created=created, got=got)
+    node.destroy_node()
+
+
 def main():
     rclpy.init()
     try:
@@ -266,6 +286,8 @@ def main():
             estop(args[0])
         elif mode == "types":
             types(args[0], args[1], float(args[2]))
+        elif mode == "latejoin":
+            latejoin(args[0], float(args[1]))
         elif mode == "reader":
             reader(args[0], int(args[1]), int(args[2]), float(args[3]), float(args[4]))
         else:

@@ -381,3 +381,33 @@ def test_type_hashes_and_type_description(domain):
     assert unused is not None and not unused["successful"] and unused["failure_reason"], (
         "get_type_description(std_msgs/msg/Header), a type the node does not use: expected a failure, got %s"
         % unused)
+
+
+# ---------------------------------------------------------------------------------------------
+# 5. A late joiner of a latched topic is handed the newest sample, not the writer's backlog
+
+LATCHED_RATE = 10.0  # Hz, as the driver's status
+LATE_JOINERS = 3
+
+
+def test_late_joiner_gets_the_newest_sample_only(domain):
+    """A latched topic (keep last 1, as driver/status) owes a late joiner one sample: the newest.
+    RustDDS 0.15.1 sent it every sample still kept for repair (seconds of them), oldest first, so
+    a KEEP_LAST 1 reader (the e-stop peer) could take a stale status first (late-join-depth)."""
+    topic = "/dds_interop/latched"
+    node = domain.rust("latched", topic, LATCHED_RATE)
+    domain.wait_line(node, "ready", 20)
+    time.sleep(2.0)
+    for i in range(LATE_JOINERS):
+        r = domain.result(domain.peer("latejoin", topic, 1.5), 60)
+        wrote = [(float(line.split()[1]), int(line.split()[2])) for _, line in node.lines if line.startswith("wrote")]
+        newest_before = max((d for t, d in wrote if t < r["created"]), default=0)
+        got = [d for _, d in r["got"]]
+        print("late joiner %d: newest sample at its creation %d, received %s" % (i, newest_before, got))
+        assert got, "late joiner %d received nothing in 1.5 s" % i
+        stale = [d for d in got if d < newest_before]
+        assert not stale, "late joiner %d: handed samples older than the newest at its creation (%d): %s" % (
+            i, newest_before, stale)
+        assert got == list(range(got[0], got[0] + len(got))), "late joiner %d: samples out of order or missing: %s" % (
+            i, got)
+        time.sleep(0.7)

@@ -13,6 +13,9 @@
 //!                                 # std_msgs/Float64 data = 1, 2, 3, ...: PREFILL samples
 //!                                 # at once (before `ready`), then RATE Hz for SECS s
 //!                                 # (reliable, volatile, keep last 100, WhenFull::Fail)
+//! dds_interop latched TOPIC RATE  # std_msgs/Float64 data = 1, 2, 3, ... at RATE Hz,
+//!                                 # latched as driver/status (reliable, transient
+//!                                 # local, keep last 1)
 //! ```
 //! Every mode prints `ready` once its endpoints exist, and stops on SIGINT or
 //! SIGTERM (`pub` also after SECS). Lines are flushed as written:
@@ -22,7 +25,8 @@
 //!   writes after the prefill that failed with `WouldBlock`: such a sample
 //!   reaches no one, so a reader sees a gap in data; max write gap = longest
 //!   time between two writes); it stays one more second so that readers get
-//!   the last samples.
+//!   the last samples;
+//! - `latched`: `wrote <wall s> <data>` for each sample.
 //!
 //! `--ros-args` work as for any node (`-r __node:=...`).
 
@@ -68,7 +72,14 @@ async fn run() -> Result<(), Box<dyn std::error::Error>> {
             publish(&ros, arg(1).ok_or(usage)?, arg(2).ok_or(usage)?.parse()?, arg(3).ok_or(usage)?.parse()?, prefill)
                 .await
         }
-        _ => Err("usage: dds_interop params N | sub TOPIC | types PREFIX | pub TOPIC RATE SECS [PREFILL]".into()),
+        Some("latched") => {
+            let usage = "latched TOPIC RATE";
+            latched(&ros, arg(1).ok_or(usage)?, arg(2).ok_or(usage)?.parse()?).await
+        }
+        _ => Err(
+            "usage: dds_interop params N | sub TOPIC | types PREFIX | pub TOPIC RATE SECS [PREFILL] | latched TOPIC RATE"
+                .into(),
+        ),
     }
 }
 
@@ -172,5 +183,26 @@ async fn publish(
     }
     say!("final {written} {} {:.1}", output.refused() - refused_before, max_gap.as_secs_f64() * 1e3);
     tokio::time::sleep(Duration::from_secs(1)).await;
+    Ok(())
+}
+
+/// A latched topic as the driver's status: a late joiner is owed the newest
+/// sample only (nodes/vendor/README.md, `late-join-depth`).
+async fn latched(ros: &RosArgs, topic: &str, rate: f64) -> Result<(), Box<dyn std::error::Error>> {
+    let node = Node::builder("dds_interop_latched", "/", ros).build()?;
+    let output = node.publisher::<Float64>(topic, qos::latched_status(1))?;
+    say!("ready {}", output.topic());
+    let mut tick = tokio::time::interval(Duration::from_secs_f64(1.0 / rate));
+    let shutdown = ahc_ros::shutdown_signal();
+    tokio::pin!(shutdown);
+    for written in 1u64.. {
+        tokio::select! {
+            _ = &mut shutdown => break,
+            _ = tick.tick() => {
+                output.publish(Float64 { data: written as f64 })?;
+                say!("wrote {:.6} {written}", wall());
+            }
+        }
+    }
     Ok(())
 }
