@@ -41,10 +41,15 @@ pub fn load(args: &CaseArgs) -> Result<Case, String> {
         .map(|s| parse_assignment(s).map_err(|e| format!("--set {e}")))
         .collect::<Result<Vec<_>, _>>()?;
     let config = Config::load(&files, &overrides, SIM_NODE).map_err(|e| e.to_string())?;
+    with_inputs(config, args.params.as_deref())
+}
+
+/// `config` with the inputs it names: the open-loop CSV (a relative path is
+/// relative to the parameter file `params`) and the MRU record.
+pub fn with_inputs(config: Config, params: Option<&Path>) -> Result<Case, String> {
     let r = &config.regulator;
     let open_loop_csv = if r.strategy == Strategy::OpenLoop && r.open_loop_profile == OpenLoopKind::Csv {
-        // A relative CSV path is relative to the parameter file.
-        let base = args.params.as_deref().and_then(Path::parent).unwrap_or(Path::new("."));
+        let base = params.and_then(Path::parent).unwrap_or(Path::new("."));
         let path = base.join(&r.open_loop_csv);
         Some(
             std::fs::read_to_string(&path)

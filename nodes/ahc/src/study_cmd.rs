@@ -9,7 +9,7 @@
 //! axis per level of the first axis; a heat map of two axes).
 //! `ahc study bench SPEC` prints the cases per second on 1 and 2 threads.
 
-use crate::cases::SIM_NODE;
+use crate::cases::{self, SIM_NODE};
 use crate::study_spec::{Case, Shard, Spec};
 use ahc_core::config::{Config, ParamFile};
 use ahc_core::params::{to_param_file, Configuration};
@@ -113,10 +113,14 @@ fn prepare(spec: &Spec, spec_path: &Path) -> Result<(String, Vec<Prepared>), Str
     Ok((name, prepared))
 }
 
-/// Runs one case as `ahc sim` does.
+/// Runs one case as `ahc sim` does, with the open-loop CSV or MRU record it
+/// names (read per case, so a study of many holds one at a time).
 fn run_case(p: &Prepared, base: &str) -> Result<CaseResult, String> {
-    let mut sim = Simulation::new(&p.config, None, None).map_err(|e| e.to_string())?;
-    let summary = sim.run(p.config.sim.duration, |_| ()).map_err(|e| format!("case {}: {e}", p.case.index))?;
+    let case_error = |e: String| format!("case {}: {e}", p.case.index);
+    let inputs = cases::with_inputs(p.config.clone(), Some(Path::new(base))).map_err(case_error)?;
+    let mut sim = Simulation::new(&inputs.config, inputs.open_loop_csv.as_deref(), inputs.mru_record.as_deref())
+        .map_err(|e| case_error(e.to_string()))?;
+    let summary = sim.run(p.config.sim.duration, |_| ()).map_err(|e| case_error(e.to_string()))?;
     Ok(CaseResult {
         index: p.case.index,
         labels: p.case.labels.clone(),

@@ -1,6 +1,7 @@
 //! `ahc study` as a user runs it: a two-case study's results equal two `ahc
 //! sim` runs of the same cases bit for bit; a second run runs nothing; shards
-//! merge into the same results.
+//! merge into the same results; cases that read inputs (an open-loop CSV, an
+//! MRU record) read them as `ahc sim` does.
 
 mod common;
 
@@ -8,6 +9,10 @@ use common::{ahc, repo};
 use std::path::Path;
 
 const SPEC: &str = "study: two\nbase: rig_500kg_heave1.yaml\nset: {sim.duration: 4.0}\naxes:\n  - {name: strategy, parameter: regulator.strategy, values: [constant_ffw, model_ffw]}\nheatmap: [strategy, strategy]\n";
+
+/// The open-loop case (its command CSV beside it) and the same rig fed by a
+/// replayed TSS1 record (relative to the working directory, as `mru.file` is).
+const INPUTS_SPEC: &str = "study: inputs\nbase: rig_500kg_open_loop.yaml\nset: {sim.duration: 4.0}\naxes:\n  - name: input\n    levels:\n      - {label: open_loop_csv, set: {}}\n      - {label: tss1_record, set: {regulator.strategy: constant_ffw, regulator.open_loop_profile: constant, mru.source: file, mru.format: tss1, mru.rate: 50, mru.file: nodes/mru/tests/data/heave2_tss1.txt}}\n";
 
 fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
@@ -69,5 +74,44 @@ fn a_two_case_study_equals_two_sim_runs_and_resumes_and_merges() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(std::fs::read_to_string(merged.join("results.csv")).unwrap(), csv);
     std::fs::remove_file(&spec).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_study_reads_the_open_loop_csv_and_the_mru_record_its_cases_name() {
+    let dir = std::env::temp_dir().join(format!("ahc-study-inputs-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let spec = repo().join("params/load_cases").join(format!("study-inputs-test-{}.yaml", std::process::id()));
+    std::fs::write(&spec, INPUTS_SPEC).unwrap();
+    let out = dir.join("study");
+    let o = ahc(&["study", spec.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    std::fs::remove_file(&spec).unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let cases: Vec<serde_json::Value> =
+        std::fs::read_dir(out.join("cases")).unwrap().map(|e| json(&e.unwrap().path())).collect();
+    let record = ["mru.source=file", "mru.format=tss1", "mru.rate=50", "mru.file=nodes/mru/tests/data/heave2_tss1.txt"];
+    for (label, sets) in [
+        ("open_loop_csv", vec![]),
+        (
+            "tss1_record",
+            [&["regulator.strategy=constant_ffw", "regulator.open_loop_profile=constant"][..], &record].concat(),
+        ),
+    ] {
+        let run = dir.join(label);
+        let mut args = vec!["sim", "params/load_cases/rig_500kg_open_loop.yaml", "--set", "sim.duration=4.0"];
+        for s in &sets {
+            args.extend(["--set", s]);
+        }
+        args.extend(["--out", run.to_str().unwrap()]);
+        let o = ahc(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let sim = json(&run.join("summary.json"));
+        let case = cases.iter().find(|c| c["labels"][0][1] == label).unwrap();
+        for key in ["rms_deviation_mm", "peak_deviation_mm", "peak_motor_speed_rpm"] {
+            let (a, b) = (case["summary"][key].as_f64().unwrap(), sim[key].as_f64().unwrap());
+            assert_eq!(a.to_bits(), b.to_bits(), "{label} {key}: study {a} vs sim {b}");
+        }
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
