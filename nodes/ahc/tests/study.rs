@@ -18,19 +18,26 @@ fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
-#[test]
-fn a_two_case_study_equals_two_sim_runs_and_resumes_and_merges() {
-    let dir = std::env::temp_dir().join(format!("ahc-study-{}", std::process::id()));
+/// A fresh work directory, the spec `text` written beside the load cases (so
+/// that its base resolves as a user's would), and the cases of `ahc study` run
+/// on it into `DIR/out`.
+fn run_study(name: &str, text: &str) -> (std::path::PathBuf, std::path::PathBuf, Vec<serde_json::Value>) {
+    let dir = std::env::temp_dir().join(format!("ahc-study-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    // The spec beside the load cases, so that its base resolves as a user's would.
-    let spec = repo().join("params/load_cases").join(format!("study-test-{}.yaml", std::process::id()));
-    std::fs::write(&spec, SPEC).unwrap();
-    let out = dir.join("all");
+    let spec = repo().join("params/load_cases").join(format!("study-{name}-test-{}.yaml", std::process::id()));
+    std::fs::write(&spec, text).unwrap();
+    let out = dir.join("out");
     let o = ahc(&["study", spec.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let cases: Vec<serde_json::Value> =
-        std::fs::read_dir(out.join("cases")).unwrap().map(|e| json(&e.unwrap().path())).collect();
+    let cases = std::fs::read_dir(out.join("cases")).unwrap().map(|e| json(&e.unwrap().path())).collect();
+    (dir, spec, cases)
+}
+
+#[test]
+fn a_two_case_study_equals_two_sim_runs_and_resumes_and_merges() {
+    let (dir, spec, cases) = run_study("two", SPEC);
+    let out = dir.join("out");
     assert_eq!(cases.len(), 2);
     for strategy in ["constant_ffw", "model_ffw"] {
         let run = dir.join(strategy);
@@ -79,17 +86,8 @@ fn a_two_case_study_equals_two_sim_runs_and_resumes_and_merges() {
 
 #[test]
 fn a_study_reads_the_open_loop_csv_and_the_mru_record_its_cases_name() {
-    let dir = std::env::temp_dir().join(format!("ahc-study-inputs-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let spec = repo().join("params/load_cases").join(format!("study-inputs-test-{}.yaml", std::process::id()));
-    std::fs::write(&spec, INPUTS_SPEC).unwrap();
-    let out = dir.join("study");
-    let o = ahc(&["study", spec.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let (dir, spec, cases) = run_study("inputs", INPUTS_SPEC);
     std::fs::remove_file(&spec).unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let cases: Vec<serde_json::Value> =
-        std::fs::read_dir(out.join("cases")).unwrap().map(|e| json(&e.unwrap().path())).collect();
     let record = ["mru.source=file", "mru.format=tss1", "mru.rate=50", "mru.file=nodes/mru/tests/data/heave2_tss1.txt"];
     for (label, sets) in [
         ("open_loop_csv", vec![]),
