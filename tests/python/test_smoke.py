@@ -890,9 +890,13 @@ def test_parameters_read_and_set(suite1):
     assert got == pytest.approx(want), "/ahc/regulator parameters: expected %s, saw %s" % (want, got)
 
     cmds = client.record("/ahc/valve/command", ahc.ValveCommand, qos(COMMAND))
-    client.wait("a second of valve commands", lambda: cmds and cmds[-1][0] - cmds[0][0] >= 1.0, DISCOVERY_TIMEOUT,
-                lambda: "%d" % len(cmds))
-    before = [m.ffw for a, m in cmds if a > time.monotonic() - 0.8]
+    # A second of suite time (stamps): |ffw| > 0.05 holds but for 0.42 s around each of the 1 m,
+    # 0.1 Hz heave's turning points. A window in wall time shrank to 0.3 s of suite time with two
+    # CPU loops beside it, and once fell inside one (max 0.0312).
+    client.wait("a second of valve commands", lambda: cmds and stamp(cmds[-1][1]) - stamp(cmds[0][1]) >= 1.0,
+                DISCOVERY_TIMEOUT, lambda: "%d" % len(cmds))
+    latest = stamp(cmds[-1][1])
+    before = [m.ffw for a, m in cmds if stamp(m) > latest - 1.0]
     assert before and max(abs(f) for f in before) > 0.05, (
         "valve command feedforward before the set: expected active (|ffw| > 0.05), saw max %.4f"
         % max((abs(f) for f in before), default=float("nan")))
